@@ -1,0 +1,163 @@
+"""Cart-pole swing-up and balance, the paper's ``cartpole`` and ``cartpoleBalance`` tasks."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ddpg_envs.core import tolerance
+from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.physics import Physics
+from ddpg_envs.mujoco.task import Task
+
+CONTROL_TIMESTEP = 0.01  # one 0.01 s physics step per action, as the Control Suite's cartpole
+# Start-state noise of the Control Suite's cartpole.
+SWING_UP_NOISE = 0.01
+BALANCE_CART_RANGE = 0.25
+BALANCE_ANGLE_RANGE = 0.034
+# Sparse success region: cart near the centre and pole within ~5.7 degrees of upright.
+SPARSE_CART_BOUNDS = (-0.25, 0.25)
+SPARSE_UPRIGHT_BOUNDS = (0.995, 1.0)
+
+
+class Cartpole(Task):
+    """Start state, observation and reward of the cart-pole tasks.
+
+    Args:
+        swing_up: start hanging down (swing-up) instead of near upright (balance).
+        sparse: reward 1 inside the success region and 0 elsewhere instead of the smooth reward.
+    """
+
+    control_timestep = CONTROL_TIMESTEP
+
+    def __init__(self, swing_up: bool = True, sparse: bool = False) -> None:
+        self.swing_up = swing_up
+        self.sparse = sparse
+        self._bound_to: Physics | None = None
+
+    def _bind(self, physics: Physics) -> None:
+        # Array indices of the two joints, looked up once per physics object.
+        self._x = physics.joint_qpos_address("slider")
+        self._theta = physics.joint_qpos_address("hinge")
+        self._xdot = physics.joint_dof_address("slider")
+        self._thetadot = physics.joint_dof_address("hinge")
+        self._bound_to = physics
+
+    def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
+        if self._bound_to is not physics:
+            self._bind(physics)
+        qpos = physics.data.qpos
+        if self.swing_up:
+            qpos[self._x] = SWING_UP_NOISE * rng.standard_normal()
+            qpos[self._theta] = math.pi + SWING_UP_NOISE * rng.standard_normal()
+        else:
+            qpos[self._x] = rng.uniform(-BALANCE_CART_RANGE, BALANCE_CART_RANGE)
+            qpos[self._theta] = rng.uniform(-BALANCE_ANGLE_RANGE, BALANCE_ANGLE_RANGE)
+        physics.data.qvel[:] = SWING_UP_NOISE * rng.standard_normal(physics.model.nv)
+
+    def observation(self, physics: Physics) -> np.ndarray:
+        if self._bound_to is not physics:
+            self._bind(physics)
+        qpos, qvel = physics.data.qpos, physics.data.qvel
+        theta = qpos[self._theta]
+        return np.array(
+            [
+                qpos[self._x],
+                math.cos(theta),
+                math.sin(theta),
+                qvel[self._xdot],
+                qvel[self._thetadot],
+            ]
+        )
+
+    def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
+        qpos, qvel = physics.data.qpos, physics.data.qvel
+        cart_position = float(qpos[self._x])
+        cos_angle = math.cos(qpos[self._theta])
+        if self.sparse:
+            centered = tolerance(cart_position, bounds=SPARSE_CART_BOUNDS)
+            upright = tolerance(cos_angle, bounds=SPARSE_UPRIGHT_BOUNDS)
+            return centered * upright, {"centered": centered, "upright": upright}
+        upright = (cos_angle + 1.0) / 2.0
+        centered = (1.0 + tolerance(cart_position, margin=2.0)) / 2.0
+        small_control = (
+            4.0 + tolerance(float(action[0]), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")
+        ) / 5.0
+        small_velocity = (1.0 + tolerance(float(qvel[self._thetadot]), margin=5.0)) / 2.0
+        terms = {
+            "upright": upright,
+            "centered": centered,
+            "small_control": small_control,
+            "small_velocity": small_velocity,
+        }
+        return upright * centered * small_control * small_velocity, terms
+
+
+class CartpoleEnv(MujocoTaskEnv):
+    """A pole hinged on a cart that a force moves along a rail.
+
+    The paper's ``cartpole`` (swing-up) and ``cartpoleBalance`` tasks, with the definitions of
+    DeepMind's Control Suite, their maintained descendant. Registered as
+    ``ddpg_envs/CartpoleSwingup-v0``, ``CartpoleBalance-v0``, ``CartpoleSwingupSparse-v0`` and
+    ``CartpoleBalanceSparse-v0`` (the arguments ``swing_up`` and ``sparse``).
+
+    ## Action space
+    ``Box(-1, 1, (1,), float32)``: the force on the cart, scaled by the motor's gear of 10 to
+    [-10, 10] N. Values outside [-1, 1] are clipped; NaN, inf or a wrong shape raise
+    ``ValueError``.
+
+    ## Observation space
+    ``Box(-inf, inf, (5,), float64)``:
+
+    | index | observation                         | unit  |
+    |-------|-------------------------------------|-------|
+    | 0     | cart position x (rail is +-1.8)     | m     |
+    | 1     | cos of the pole angle (1 = upright) |       |
+    | 2     | sin of the pole angle               |       |
+    | 3     | cart velocity                       | m/s   |
+    | 4     | pole angular velocity               | rad/s |
+
+    ## Rewards (per step, in [0, 1])
+    Dense (``sparse=False``): ``upright * centered * small_control * small_velocity`` with
+    ``upright = (cos + 1) / 2``, ``centered = (1 + tolerance(x, margin=2)) / 2``,
+    ``small_control = (4 + tolerance(u, margin=1, sigmoid="quadratic", value_at_margin=0)) / 5``,
+    ``small_velocity = (1 + tolerance(angular velocity, margin=5)) / 2``. Upright, centred,
+    still and unforced scores 1; hanging down scores 0.
+    Sparse (``sparse=True``): 1 when ``|x| <= 0.25`` and ``cos >= 0.995``, else 0.
+    The terms are in ``info``.
+
+    ## Starting state
+    Swing-up: pole hanging down, angle ``pi + 0.01 N(0, 1)``, cart at ``0.01 N(0, 1)``.
+    Balance: angle ``U(-0.034, 0.034)`` rad from upright, cart ``U(-0.25, 0.25)`` m.
+    Velocities ``0.01 N(0, 1)``. All drawn from the env's seeded generator.
+
+    ## Episode end
+    Truncated after 1000 steps (10 s; the registry's ``max_episode_steps``); never terminated.
+    A simulation blow-up ends the episode with ``truncated=True`` and ``info["physics_error"]``.
+
+    ## Arguments
+    - ``swing_up`` (True): start hanging down; False starts near upright (balance).
+    - ``sparse`` (False): the sparse reward instead of the dense one.
+    - ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"`` (needs a display).
+    - ``width``, ``height`` (480): image size for ``"rgb_array"``.
+    - ``camera`` (``"fixed"``): ``"fixed"`` sees the whole rail; ``"track"`` follows the cart.
+    """
+
+    def __init__(
+        self,
+        swing_up: bool = True,
+        sparse: bool = False,
+        render_mode: str | None = None,
+        width: int = DEFAULT_RENDER_SIZE,
+        height: int = DEFAULT_RENDER_SIZE,
+        camera: int | str | None = "fixed",
+    ) -> None:
+        super().__init__(
+            Physics.from_asset("cartpole.xml"),
+            Cartpole(swing_up=swing_up, sparse=sparse),
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+        )

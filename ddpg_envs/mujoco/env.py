@@ -1,0 +1,148 @@
+"""The Gymnasium env that composes a :class:`Physics` and a :class:`Task`.
+
+Shared behaviour of every MuJoCo task of this package:
+
+* actions are checked by :class:`~ddpg_envs.core.ActionChecker` (wrong shape, NaN or inf raise
+  ``ValueError``; values outside [-1, 1] are clipped) and held for ``control_timestep``;
+* the time limit comes from the registry (``max_episode_steps``), so episodes end in
+  truncation unless the task itself terminates;
+* a simulation that blows up ends the episode (``truncated=True``, reward 0, the last valid
+  observation) with ``info["physics_error"]`` describing what happened; stepping again
+  before ``reset()`` raises ``RuntimeError``.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from ddpg_envs.core import ActionChecker
+from ddpg_envs.mujoco import mujoco
+from ddpg_envs.mujoco.physics import Physics
+from ddpg_envs.mujoco.rendering import HumanViewer, OffscreenRenderer
+from ddpg_envs.mujoco.task import Task
+
+DEFAULT_RENDER_SIZE = 480
+# "human" opens a window, so it is offered only where there is a display to open it on.
+RENDER_MODES = (
+    ["human", "rgb_array"]
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    else ["rgb_array"]
+)
+
+
+class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Runs ``task`` on ``physics``; subclasses only build the two and document the task.
+
+    Args:
+        physics: the simulator wrapper (one per env).
+        task: start state, observation, reward and termination.
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (needs a display).
+        width, height: size of ``rgb_array`` images in pixels.
+        camera: camera name or id for ``rgb_array`` images (-1 is MuJoCo's free camera).
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": RENDER_MODES, "render_fps": 0}
+
+    def __init__(
+        self,
+        physics: Physics,
+        task: Task,
+        render_mode: str | None = None,
+        width: int = DEFAULT_RENDER_SIZE,
+        height: int = DEFAULT_RENDER_SIZE,
+        camera: int | str | None = None,
+    ) -> None:
+        if render_mode not in (None, "human", "rgb_array"):
+            raise ValueError(
+                f"{type(self).__name__}: render_mode must be None, 'rgb_array' or 'human', "
+                f"got {render_mode!r}"
+            )
+        self.physics = physics
+        self.task = task
+        substeps = task.control_timestep / physics.timestep
+        self.n_substeps = round(substeps)
+        if self.n_substeps < 1 or abs(substeps - self.n_substeps) > 1e-6:
+            raise ValueError(
+                f"control_timestep {task.control_timestep} is not a multiple of the model's "
+                f"timestep {physics.timestep}"
+            )
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / task.control_timestep)}
+
+        nu = physics.model.nu
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(nu,), dtype=np.float32)
+        obs_size = task.observation(physics).shape[0]
+        # MuJoCo flags any state beyond mjMAXVAL as a divergence, which ends the episode, so
+        # these finite bounds hold for every observation an agent sees.
+        bound = mujoco.mjMAXVAL
+        self.observation_space = spaces.Box(-bound, bound, shape=(obs_size,), dtype=np.float64)
+        self._check_action = ActionChecker(self.action_space, type(self).__name__)
+
+        self.render_mode = render_mode
+        self._renderer = (
+            OffscreenRenderer(physics.model, width, height, camera)
+            if render_mode == "rgb_array"
+            else None
+        )
+        self._viewer = HumanViewer(physics.model, physics.data) if render_mode == "human" else None
+        self._last_observation: np.ndarray | None = None
+        self._needs_reset = True
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        self.physics.reset()
+        self.task.initialize_episode(self.physics, self.np_random)
+        self.physics.forward()
+        self._needs_reset = False
+        self._last_observation = self.task.observation(self.physics)
+        if self.render_mode == "human":
+            self.render()
+        return self._last_observation, {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._needs_reset:
+            raise RuntimeError(
+                f"{type(self).__name__}: call reset() before step() (the episode has ended "
+                "or was never started)"
+            )
+        action = self._check_action(action)
+        physics = self.physics
+        physics.data.ctrl[:] = action
+        physics.step(self.n_substeps)
+
+        error = physics.divergence()
+        if error is not None:
+            self._needs_reset = True
+            return self._last_observation, 0.0, False, True, {"physics_error": error}
+
+        observation = self.task.observation(physics)
+        reward, info = self.task.reward(physics, action)
+        terminated = self.task.terminated(physics)
+        self._needs_reset = terminated
+        self._last_observation = observation
+        if self.render_mode == "human":
+            self.render()
+        return observation, reward, terminated, False, info
+
+    def render(self) -> np.ndarray | None:
+        if self._renderer is not None:
+            return self._renderer.render(self.physics.data)
+        if self._viewer is not None:
+            self._viewer.render()
+            return None
+        gym.logger.warn(
+            f"{type(self).__name__}.render() called without a render_mode; pass "
+            'render_mode="rgb_array" to gym.make(...)'
+        )
+        return None
+
+    def close(self) -> None:
+        for closable in (self._renderer, self._viewer):
+            if closable is not None:
+                closable.close()

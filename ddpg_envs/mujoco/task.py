@@ -1,0 +1,37 @@
+"""The task half of a MuJoCo env: start state, observation, reward and termination.
+
+A :class:`Task` reads and sets state only through a :class:`~ddpg_envs.mujoco.physics.Physics`;
+it never steps the simulation and never renders. :class:`~ddpg_envs.mujoco.env.MujocoTaskEnv`
+composes the two into a Gymnasium env.
+"""
+
+from __future__ import annotations
+
+import abc
+
+import numpy as np
+
+from ddpg_envs.mujoco.physics import Physics
+
+
+class Task(abc.ABC):
+    """What an env asks of a task. Subclasses define one task family; variants are arguments."""
+
+    #: Seconds of simulated time per agent step (a multiple of the model's timestep).
+    control_timestep: float
+
+    @abc.abstractmethod
+    def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
+        """Sets the start state of an episode from ``rng`` (physics was just reset)."""
+
+    @abc.abstractmethod
+    def observation(self, physics: Physics) -> np.ndarray:
+        """A new float64 vector of fixed size (never a view of the simulator's buffers)."""
+
+    @abc.abstractmethod
+    def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
+        """The step reward and its named terms (these go into ``info``)."""
+
+    def terminated(self, physics: Physics) -> bool:
+        """True when the state is terminal for the task; the paper's tasks mostly never are."""
+        return False

@@ -1,0 +1,1 @@
+"""Stable-Baselines3 integration: the paper's DDPG recipe, zoo-style training, benchmarks."""
