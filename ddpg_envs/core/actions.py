@@ -6,6 +6,8 @@ therefore passes its action through an :class:`ActionChecker` first.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from gymnasium import spaces
 
@@ -24,6 +26,14 @@ class ActionChecker:
         self.shape = space.shape
         self._low = space.low.astype(np.float64)
         self._high = space.high.astype(np.float64)
+        # Most spaces share one bound for every entry ([-1, 1]): then plain Python min/max
+        # decide whether clipping is needed at all, which is several times cheaper than np.clip.
+        uniform = bool(
+            np.all(self._low == self._low.flat[0]) and np.all(self._high == self._high.flat[0])
+        )
+        self._uniform_bounds = (
+            (float(self._low.flat[0]), float(self._high.flat[0])) if uniform else None
+        )
 
     def __call__(self, action: object) -> np.ndarray:
         """Returns the action as a float64 array inside the bounds (a new array)."""
@@ -32,8 +42,11 @@ class ActionChecker:
             raise ValueError(
                 f"{self.env_name}: action has shape {a.shape}, expected shape {self.shape}"
             )
-        # sum() is NaN/inf exactly when an entry is (or overflows, itself a bad action).
-        if not np.isfinite(a.sum()):
+        values = a.ravel().tolist()
+        # The sum is finite unless an entry is NaN/inf (or finite entries overflow: re-check).
+        if not math.isfinite(sum(values)) and not np.isfinite(a).all():
             raise ValueError(f"{self.env_name}: action contains NaN or infinite values: {action!r}")
-        np.clip(a, self._low, self._high, out=a)
+        bounds = self._uniform_bounds
+        if bounds is None or min(values) < bounds[0] or max(values) > bounds[1]:
+            np.clip(a, self._low, self._high, out=a)
         return a

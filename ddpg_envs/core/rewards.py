@@ -11,6 +11,7 @@ once per env step and numpy's per-call overhead on scalars would dominate the en
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -60,6 +61,7 @@ def _sigmoid_scalar(sigmoid: str, x: float, value_at_1: float) -> float:
     raise ValueError(f"unknown sigmoid {sigmoid!r}; expected one of {SIGMOIDS}")
 
 
+@functools.lru_cache(maxsize=1024)  # rewards call tolerance with a few fixed argument sets
 def _check_arguments(bounds: tuple[float, float], margin: float, sigmoid: str, value: float):
     lower, upper = bounds
     if lower > upper:
@@ -99,9 +101,9 @@ def tolerance(
     Returns:
         A float for scalar input, else an array of the shape of ``x``, with values in [0, 1].
     """
-    _check_arguments(bounds, margin, sigmoid, value_at_margin)
+    _check_arguments(tuple(bounds), margin, sigmoid, value_at_margin)
     lower, upper = bounds
-    if np.ndim(x) == 0:
+    if isinstance(x, (float, int)) or np.ndim(x) == 0:
         xf = float(x)
         if lower <= xf <= upper:
             return 1.0

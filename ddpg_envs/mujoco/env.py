@@ -43,7 +43,12 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
         task: start state, observation, reward and termination.
         render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (needs a display).
         width, height: size of ``rgb_array`` images in pixels.
-        camera: camera name or id for ``rgb_array`` images (-1 is MuJoCo's free camera).
+        camera: camera name or id for ``rgb_array`` images (-1 is MuJoCo's free camera); also
+            the default camera of :meth:`render_pixels`.
+
+    Pixel observations (:mod:`ddpg_envs.wrappers`) come from :meth:`render_pixels`, which draws
+    with a second, fast renderer (no shadows, reflections, skybox or multisampling) whatever the
+    ``render_mode``, so that ``render()`` keeps full quality for videos.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": RENDER_MODES, "render_fps": 0}
@@ -89,6 +94,8 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
             else None
         )
         self._viewer = HumanViewer(physics.model, physics.data) if render_mode == "human" else None
+        self._camera = camera
+        self._pixel_renderer: OffscreenRenderer | None = None
         self._last_observation: np.ndarray | None = None
         self._needs_reset = True
 
@@ -119,7 +126,8 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
         error = physics.divergence()
         if error is not None:
             self._needs_reset = True
-            return self._last_observation, 0.0, False, True, {"physics_error": error}
+            observation = self._last_observation.copy()  # never hand out the same array twice
+            return observation, 0.0, False, True, {"physics_error": error}
 
         observation = self.task.observation(physics)
         reward, info = self.task.reward(physics, action)
@@ -142,7 +150,41 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         return None
 
+    def render_pixels(
+        self,
+        width: int,
+        height: int,
+        camera: int | str | None = None,
+        out: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """A ``(height, width, 3)`` uint8 image of the current state, for pixel observations.
+
+        Drawn at exactly ``width`` x ``height`` with the fast renderer (shadows, reflections,
+        skybox and multisampling off: on a CPU rasterizer the shadow map alone costs ~50x).
+        The env owns one such renderer and its GL context, made on the first call, remade only
+        when the size or camera changes, and freed by :meth:`close`. Works in any
+        ``render_mode``, including ``None``.
+
+        Args:
+            width, height: image size in pixels.
+            camera: camera name or id; ``None`` uses the env's ``camera`` argument.
+            out: an optional C-contiguous ``(height, width, 3)`` uint8 array to draw into.
+        """
+        camera = self._camera if camera is None else camera
+        renderer = self._pixel_renderer
+        if renderer is None or (renderer.width, renderer.height, renderer.requested_camera) != (
+            width,
+            height,
+            camera,
+        ):
+            if renderer is not None:
+                renderer.close()
+                self._pixel_renderer = None
+            renderer = OffscreenRenderer(self.physics.model, width, height, camera, fast=True)
+            self._pixel_renderer = renderer
+        return renderer.render(self.physics.data, out=out)
+
     def close(self) -> None:
-        for closable in (self._renderer, self._viewer):
+        for closable in (self._renderer, self._viewer, self._pixel_renderer):
             if closable is not None:
                 closable.close()

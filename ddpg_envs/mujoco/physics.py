@@ -54,7 +54,7 @@ class Physics:
 
     def step(self, n_substeps: int) -> None:
         """Advances the simulation by ``n_substeps`` physics steps with the current controls."""
-        mujoco.mj_step(self.model, self.data, nstep=n_substeps)
+        mujoco.mj_step(self.model, self.data, n_substeps)
 
     def divergence(self) -> str | None:
         """A description of the instability when the simulation blew up, else ``None``."""

@@ -62,17 +62,39 @@ class OffscreenRenderer:
         self.model = model
         self.width = int(width)
         self.height = int(height)
+        self.requested_camera = camera
         self.camera_id = resolve_camera(model, camera)
         self.fast = fast
         self._renderer: mujoco.Renderer | None = None
 
     def _make_renderer(self) -> mujoco.Renderer:
+        vis = self.model.vis
+        saved = (
+            vis.quality.offsamples,
+            vis.quality.shadowsize,
+            vis.global_.offwidth,
+            vis.global_.offheight,
+        )
         if self.fast:
-            self.model.vis.quality.offsamples = 0  # read when the GL context is created
+            # Read only while the GL context is made: no multisampling, no shadow map, and an
+            # offscreen buffer of the target size instead of the model's (1280x1280 for the
+            # cart-pole), which a software rasterizer would allocate and clear on every frame.
+            # This makes context creation ~2x and 64x64 frames ~1.3x faster with llvmpipe.
+            vis.quality.offsamples = 0
+            vis.quality.shadowsize = 0
+            vis.global_.offwidth, vis.global_.offheight = self.width, self.height
         try:
             renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
         except Exception as exc:  # the GL stack raises many types; all mean "cannot render"
             raise render_error(exc) from exc
+        finally:
+            # The model is shared with the env's other renderer (videos at full quality).
+            (
+                vis.quality.offsamples,
+                vis.quality.shadowsize,
+                vis.global_.offwidth,
+                vis.global_.offheight,
+            ) = saved
         if self.fast:
             for flag in _FAST_OFF_FLAGS:
                 renderer.scene.flags[flag] = 0
