@@ -56,7 +56,9 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     video = args.out / "cartpole_swingup.mp4"
     height, width, _ = frames[0].shape
-    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), VIDEO_FPS, (width, height))
+    writer = cv2.VideoWriter(
+        str(video), cv2.VideoWriter_fourcc(*"mp4v"), VIDEO_FPS, (width, height)
+    )
     for frame in frames:
         writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
     writer.release()
@@ -64,8 +66,10 @@ def main() -> None:
     picks = np.linspace(0, len(frames) - 1, 6).astype(int)
     cv2.imwrite(str(strip), cv2.cvtColor(np.hstack([frames[i] for i in picks]), cv2.COLOR_RGB2BGR))
 
-    print(f"{args.env}: scripted swing-up return {total:.1f} over {step} steps "
-          f"(random policy: {random_total:.1f}; the maximum is {step})")
+    print(
+        f"{args.env}: scripted swing-up return {total:.1f} over {step} steps "
+        f"(random policy: {random_total:.1f}; the maximum is {step})"
+    )
     print(f"video:  {video.resolve()}")
     print(f"frames: {strip.resolve()}")
 

@@ -162,7 +162,7 @@ def test_rgb_array_render_size_camera_and_content():
 
 
 def test_bad_render_arguments():
-    with pytest.raises(ValueError, match="unknown camera 'nope'.*fixed"):
+    with pytest.raises(ValueError, match=r"unknown camera 'nope'.*fixed"):
         CartpoleEnv(render_mode="rgb_array", camera="nope")
     with pytest.raises(ValueError, match="width"):
         CartpoleEnv(render_mode="rgb_array", width=0)

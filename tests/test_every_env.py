@@ -90,7 +90,7 @@ def test_subproc_vec_env_with_two_workers_runs():
     obs = vec.reset()
     assert obs.shape == (2, 5)
     for _ in range(20):
-        obs, rewards, dones, infos = vec.step(np.zeros((2, 1), dtype=np.float32))
+        obs, rewards, dones, _infos = vec.step(np.zeros((2, 1), dtype=np.float32))
     assert obs.shape == (2, 5) and rewards.shape == (2,) and not dones.any()
     assert not np.array_equal(obs[0], obs[1])  # the two workers got different seeds
     vec.close()

@@ -1,5 +1,6 @@
 """The tolerance reward primitive against its published definition."""
 
+import itertools
 import math
 
 import numpy as np
@@ -24,7 +25,7 @@ def test_decays_monotonically_outside(sigmoid):
     distances = np.linspace(0.0, 3.0, 31)
     values = [tolerance(float(d), (0.0, 0.0), 1.0, sigmoid) for d in distances]
     assert values[0] == 1.0
-    assert all(a >= b for a, b in zip(values, values[1:], strict=False))
+    assert all(a >= b for a, b in itertools.pairwise(values))
     assert all(0.0 <= v <= 1.0 for v in values)
 
 
