@@ -1,16 +1,17 @@
 """Env steps per second and per-step overhead over raw MuJoCo physics, for every MuJoCo id.
 
-For each registered MuJoCo id this measures, interleaved in one run so that machine noise hits
-both alike:
+For each registered MuJoCo id, over the same seeded trajectory of uniform random actions:
 
 * the unwrapped env's ``step`` (action check, control, physics, observation, reward);
 * the same env made with ``gym.make`` (adds gymnasium's TimeLimit and order checks);
-* raw ``mujoco.mj_step(model, data, nstep=n_substeps)`` on the env's own model.
+* raw ``mujoco.mj_step(model, data, n_substeps)`` from the exact state that each env step
+  started from (recorded with ``mj_getState``), so contacts and falls cost the same in both.
 
-Overhead = env step time - raw physics time for the same substeps. Times are medians over
-blocks of steps. Prints a markdown table (the format of BENCHMARKS.md)::
+Every call is timed on its own (resets are excluded); the per-step overhead is env step time
+minus raw physics time. Figures are medians over repeats, which are interleaved so that machine
+noise hits all three alike. Prints a markdown table (the format of BENCHMARKS.md)::
 
-    python benchmarks/env_throughput.py [--steps 2000] [--repeats 7] [--ids ID ...]
+    python benchmarks/env_throughput.py [--steps 2000] [--repeats 5] [--ids ID ...]
 """
 
 from __future__ import annotations
@@ -25,50 +26,57 @@ import numpy as np
 import ddpg_envs
 from ddpg_envs.mujoco import mujoco
 
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION  # everything mj_step reads
 
-def time_env_steps(env: gym.Env, actions: np.ndarray) -> float:
-    """Seconds per step over ``actions``, resetting when an episode ends."""
-    step = env.step
-    start = time.perf_counter()
+
+def time_env_steps(env: gym.Env, actions: np.ndarray, seed: int, record: list | None = None):
+    """Mean seconds per ``step`` call; optionally records the state before each step."""
+    env.reset(seed=seed)
+    physics = env.unwrapped.physics
+    size = mujoco.mj_stateSize(physics.model, STATE)
+    clock, step, total = time.perf_counter, env.step, 0.0
     for action in actions:
+        if record is not None:
+            state = np.empty(size)
+            mujoco.mj_getState(physics.model, physics.data, state, STATE)
+            record.append(state)
+        start = clock()
         _, _, terminated, truncated, _ = step(action)
+        total += clock() - start
         if terminated or truncated:
             env.reset()
-    return (time.perf_counter() - start) / len(actions)
+    return total / len(actions)
 
 
-def time_raw_steps(model: mujoco.MjModel, data: mujoco.MjData, n_substeps: int, n: int) -> float:
-    mj_step = mujoco.mj_step
-    start = time.perf_counter()
-    for _ in range(n):
+def time_raw_steps(model: mujoco.MjModel, states: list[np.ndarray], n_substeps: int) -> float:
+    """Mean seconds per ``mj_step(model, data, n_substeps)`` from each recorded state."""
+    data = mujoco.MjData(model)
+    clock, mj_step, total = time.perf_counter, mujoco.mj_step, 0.0
+    for state in states:
+        mujoco.mj_setState(model, data, state, STATE)
+        start = clock()
         mj_step(model, data, n_substeps)
-    return (time.perf_counter() - start) / n
+        total += clock() - start
+    return total / len(states)
 
 
 def measure(env_id: str, steps: int, repeats: int) -> dict[str, float]:
     wrapped = gym.make(env_id)
-    env = gym.make(env_id).unwrapped
+    env = wrapped.unwrapped
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, size=(steps, *env.action_space.shape)).astype(np.float32)
-    env.reset(seed=0)
-    wrapped.reset(seed=0)
-    physics = env.physics
-    raw_data = mujoco.MjData(physics.model)
-    raw_data.qpos[:] = physics.data.qpos
-    time_env_steps(env, actions[: steps // 10])  # warm-up (first-step checks, caches)
-    time_env_steps(wrapped, actions[: steps // 10])
+    states: list[np.ndarray] = []
+    time_env_steps(env, actions, seed=0, record=states)  # also warms up caches
     env_times, wrapped_times, raw_times = [], [], []
     for _ in range(repeats):
-        env_times.append(time_env_steps(env, actions))
-        wrapped_times.append(time_env_steps(wrapped, actions))
-        mujoco.mj_resetData(physics.model, raw_data)
-        raw_data.qpos[:] = physics.data.qpos
-        raw_times.append(time_raw_steps(physics.model, raw_data, env.n_substeps, steps))
-    env.close()
+        env_times.append(time_env_steps(env, actions, seed=0))
+        wrapped_times.append(time_env_steps(wrapped, actions, seed=0))
+        raw_times.append(time_raw_steps(env.physics.model, states, env.n_substeps))
+    n_substeps = env.n_substeps
     wrapped.close()
     env_t, wrapped_t, raw_t = (statistics.median(t) for t in (env_times, wrapped_times, raw_times))
     return {
-        "substeps": env.n_substeps,
+        "substeps": n_substeps,
         "steps_per_s": 1.0 / env_t,
         "wrapped_steps_per_s": 1.0 / wrapped_t,
         "raw_us": raw_t * 1e6,
@@ -80,7 +88,7 @@ def measure(env_id: str, steps: int, repeats: int) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=2000, help="steps per timed block")
-    parser.add_argument("--repeats", type=int, default=7, help="timed blocks per id")
+    parser.add_argument("--repeats", type=int, default=5, help="timed blocks per id")
     parser.add_argument("--ids", nargs="*", default=ddpg_envs.env_ids(simulator="mujoco"))
     args = parser.parse_args()
 

@@ -112,7 +112,8 @@ def test_episode_truncates_after_1000_steps():
         _, reward, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
         assert not terminated and 0.0 <= reward <= 1.0
         assert truncated == (step == 1000)
-    assert set(info) == {"upright", "centered", "small_control", "small_velocity"}
+    # (a subset: rl_zoo3, when imported, patches TimeLimit to add "TimeLimit.truncated")
+    assert {"upright", "centered", "small_control", "small_velocity"} <= set(info)
 
 
 def run_episode(env: gym.Env, policy, seed: int) -> float:

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from ddpg_envs.core.rewards import SIGMOIDS, tolerance
+from ddpg_envs.core.rewards import SIGMOIDS, Tolerance, tolerance
 
 ZERO_AT_MARGIN = ("cosine", "linear", "quadratic")
 
@@ -77,3 +77,12 @@ def test_one_sided_infinite_bounds():
 def test_bad_arguments_raise(kwargs, message):
     with pytest.raises(ValueError, match=message):
         tolerance(0.5, **kwargs)
+
+
+@pytest.mark.parametrize("sigmoid", SIGMOIDS)
+def test_fixed_parameter_tolerance_equals_the_function(sigmoid):
+    fixed = Tolerance((-0.5, 1.0), margin=2.0, sigmoid=sigmoid, value_at_margin=0.3)
+    for x in np.linspace(-6.0, 6.0, 49):
+        assert fixed(float(x)) == pytest.approx(tolerance(float(x), (-0.5, 1.0), 2.0, sigmoid, 0.3))
+    with pytest.raises(ValueError, match="margin"):
+        Tolerance(margin=-1.0)

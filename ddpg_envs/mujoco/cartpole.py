@@ -6,9 +6,10 @@ import math
 
 import numpy as np
 
-from ddpg_envs.core import tolerance
+from ddpg_envs.core import Tolerance
 from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
 from ddpg_envs.mujoco.physics import Physics
+from ddpg_envs.mujoco.shaping import small_control
 from ddpg_envs.mujoco.task import Task
 
 CONTROL_TIMESTEP = 0.01  # one 0.01 s physics step per action, as the Control Suite's cartpole
@@ -34,6 +35,10 @@ class Cartpole(Task):
     def __init__(self, swing_up: bool = True, sparse: bool = False) -> None:
         self.swing_up = swing_up
         self.sparse = sparse
+        self._centered = Tolerance(margin=2.0)
+        self._small_velocity = Tolerance(margin=5.0)
+        self._sparse_centered = Tolerance(bounds=SPARSE_CART_BOUNDS)
+        self._sparse_upright = Tolerance(bounds=SPARSE_UPRIGHT_BOUNDS)
         self._bound_to: Physics | None = None
 
     def _bind(self, physics: Physics) -> None:
@@ -76,22 +81,21 @@ class Cartpole(Task):
         cart_position = float(qpos[self._x])
         cos_angle = math.cos(qpos[self._theta])
         if self.sparse:
-            centered = tolerance(cart_position, bounds=SPARSE_CART_BOUNDS)
-            upright = tolerance(cos_angle, bounds=SPARSE_UPRIGHT_BOUNDS)
+            centered = self._sparse_centered(cart_position)
+            upright = self._sparse_upright(cos_angle)
             return centered * upright, {"centered": centered, "upright": upright}
         upright = (cos_angle + 1.0) / 2.0
-        centered = (1.0 + tolerance(cart_position, margin=2.0)) / 2.0
-        small_control = (
-            4.0 + tolerance(float(action[0]), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")
-        ) / 5.0
-        small_velocity = (1.0 + tolerance(float(qvel[self._thetadot]), margin=5.0)) / 2.0
+        centered = (1.0 + self._centered(cart_position)) / 2.0
+        # (4 + tolerance(u, margin=1, sigmoid="quadratic", value_at_margin=0)) / 5 = 1 - u^2 / 5
+        control = small_control(action)
+        small_velocity = (1.0 + self._small_velocity(float(qvel[self._thetadot]))) / 2.0
         terms = {
             "upright": upright,
             "centered": centered,
-            "small_control": small_control,
+            "small_control": control,
             "small_velocity": small_velocity,
         }
-        return upright * centered * small_control * small_velocity, terms
+        return upright * centered * control * small_velocity, terms
 
 
 class CartpoleEnv(MujocoTaskEnv):

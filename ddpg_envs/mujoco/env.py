@@ -129,6 +129,7 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
             observation = self._last_observation.copy()  # never hand out the same array twice
             return observation, 0.0, False, True, {"physics_error": error}
 
+        self.task.after_step(physics)
         observation = self.task.observation(physics)
         reward, info = self.task.reward(physics, action)
         terminated = self.task.terminated(physics)

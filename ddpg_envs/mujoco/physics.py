@@ -52,6 +52,14 @@ class Physics:
         """Recomputes derived quantities (positions, sensors) after the state was set by hand."""
         mujoco.mj_forward(self.model, self.data)
 
+    def kinematics(self, velocities: bool = False) -> None:
+        """Recomputes body and site poses from ``qpos`` (and, with ``velocities``, the bodies'
+        spatial velocities ``cvel``) without the cost of a full :meth:`forward`."""
+        mujoco.mj_kinematics(self.model, self.data)
+        if velocities:
+            mujoco.mj_comPos(self.model, self.data)
+            mujoco.mj_comVel(self.model, self.data)
+
     def step(self, n_substeps: int) -> None:
         """Advances the simulation by ``n_substeps`` physics steps with the current controls."""
         mujoco.mj_step(self.model, self.data, n_substeps)

@@ -3,7 +3,9 @@
 Two qualities share one code path. ``fast=False`` (the default, for videos) keeps the model's
 lights, shadows, reflections and multisampling. ``fast=True`` (for pixel observations) turns
 those off: on a software rasterizer the 4096 shadow map alone costs about 50x (SPEC section 6).
-Images are rendered directly at the requested size, never rendered large and resized.
+Fast contexts also get an offscreen buffer of the image size, coarse floor grids and a
+coarse tessellation of round shapes (:class:`_FastContextSettings`). Images are rendered
+directly at the requested size, never rendered large and resized.
 """
 
 from __future__ import annotations
@@ -20,6 +22,75 @@ _FAST_OFF_FLAGS = (
     mujoco.mjtRndFlag.mjRND_REFLECTION,
     mujoco.mjtRndFlag.mjRND_SKYBOX,
 )
+
+
+# A plane is drawn as a grid of quads, built into the GL context, with the model's spacing
+# (geom size[2]): 0.1 m on a 200 m floor is 200x100 quads, each lit per vertex, a large share
+# of a 64x64 frame on llvmpipe. Fast contexts build at most this many cells along a plane's
+# longer side: 1.4-2x more frames/s on the cart-pole, cheetah and walker (CPU time, llvmpipe).
+# The texture mapping is unchanged (it is affine); only the fall-off of spot lights across the
+# floor gets coarser (mean pixel change 1-2.5 of 255).
+FAST_PLANE_CELLS = 10
+# Spheres, capsules and cylinders are built into the context with the model's tessellation
+# (MuJoCo's defaults: numslices 28, numstacks 16, numquads 4 per box face side), hundreds
+# of vertices per capsule, each lit per vertex: far more than a body a few pixels wide
+# needs. Fast contexts use at most these: 2-4x more frames/s on the reacher, walker and
+# cheetah (CPU time, llvmpipe, 64x64) for a mean pixel change of 0.1-0.2 of 255.
+FAST_SLICES = 12
+FAST_STACKS = 6
+FAST_QUADS = 1
+
+
+class _FastContextSettings:
+    """Model settings read only when a GL context is made, swapped for the fast ones.
+
+    No multisampling and no shadow map; an offscreen buffer of the target size instead of the
+    model's (e.g. 1280x1280), which a software rasterizer would allocate and clear every frame;
+    coarse plane grids (:data:`FAST_PLANE_CELLS`) and tessellation (:data:`FAST_SLICES`,
+    :data:`FAST_STACKS`, :data:`FAST_QUADS`). :meth:`restore` puts the model back.
+    """
+
+    def __init__(self, model: mujoco.MjModel, width: int, height: int) -> None:
+        self.model, self.width, self.height = model, width, height
+        vis = model.vis
+        self._saved = (
+            vis.quality.offsamples,
+            vis.quality.shadowsize,
+            vis.quality.numslices,
+            vis.quality.numstacks,
+            vis.quality.numquads,
+            vis.global_.offwidth,
+            vis.global_.offheight,
+        )
+        self._planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+        self._plane_spacing = model.geom_size[self._planes, 2].copy()
+
+    def apply(self) -> None:
+        vis = self.model.vis
+        vis.quality.offsamples = 0
+        vis.quality.shadowsize = 0
+        vis.quality.numslices = min(vis.quality.numslices, FAST_SLICES)
+        vis.quality.numstacks = min(vis.quality.numstacks, FAST_STACKS)
+        vis.quality.numquads = min(vis.quality.numquads, FAST_QUADS)
+        vis.global_.offwidth, vis.global_.offheight = self.width, self.height
+        sizes = self.model.geom_size[self._planes]
+        longer_side = 2.0 * sizes[:, :2].max(axis=1)  # 0 for an infinite plane: left as it is
+        self.model.geom_size[self._planes, 2] = np.maximum(
+            self._plane_spacing, longer_side / FAST_PLANE_CELLS
+        )
+
+    def restore(self) -> None:
+        vis = self.model.vis
+        (
+            vis.quality.offsamples,
+            vis.quality.shadowsize,
+            vis.quality.numslices,
+            vis.quality.numstacks,
+            vis.quality.numquads,
+            vis.global_.offwidth,
+            vis.global_.offheight,
+        ) = self._saved
+        self.model.geom_size[self._planes, 2] = self._plane_spacing
 
 
 def resolve_camera(model: mujoco.MjModel, camera: int | str | None) -> int:
@@ -68,33 +139,17 @@ class OffscreenRenderer:
         self._renderer: mujoco.Renderer | None = None
 
     def _make_renderer(self) -> mujoco.Renderer:
-        vis = self.model.vis
-        saved = (
-            vis.quality.offsamples,
-            vis.quality.shadowsize,
-            vis.global_.offwidth,
-            vis.global_.offheight,
-        )
-        if self.fast:
-            # Read only while the GL context is made: no multisampling, no shadow map, and an
-            # offscreen buffer of the target size instead of the model's (1280x1280 for the
-            # cart-pole), which a software rasterizer would allocate and clear on every frame.
-            # This makes context creation ~2x and 64x64 frames ~1.3x faster with llvmpipe.
-            vis.quality.offsamples = 0
-            vis.quality.shadowsize = 0
-            vis.global_.offwidth, vis.global_.offheight = self.width, self.height
+        settings = _FastContextSettings(self.model, self.width, self.height) if self.fast else None
+        if settings is not None:
+            settings.apply()
         try:
             renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
         except Exception as exc:  # the GL stack raises many types; all mean "cannot render"
             raise render_error(exc) from exc
         finally:
-            # The model is shared with the env's other renderer (videos at full quality).
-            (
-                vis.quality.offsamples,
-                vis.quality.shadowsize,
-                vis.global_.offwidth,
-                vis.global_.offheight,
-            ) = saved
+            if settings is not None:
+                # The model is shared with physics and the env's full-quality video renderer.
+                settings.restore()
         if self.fast:
             for flag in _FAST_OFF_FLAGS:
                 renderer.scene.flags[flag] = 0

@@ -32,6 +32,12 @@ class Task(abc.ABC):
     def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
         """The step reward and its named terms (these go into ``info``)."""
 
+    def after_step(self, physics: Physics) -> None:  # noqa: B027  (optional hook, not abstract)
+        """Called after a step that did not diverge, before :meth:`observation` and
+        :meth:`reward`. ``mj_step`` leaves derived quantities (body and site poses, velocities
+        of bodies) at the start of its last substep; a task that reads them can bring them up
+        to date here, e.g. with :meth:`Physics.kinematics`."""
+
     def terminated(self, physics: Physics) -> bool:
         """True when the state is terminal for the task; the paper's tasks mostly never are."""
         return False

@@ -25,7 +25,7 @@
   <worldbody>
     <light name="top" pos="0 0 6" dir="0 0 -1"/>
     <!-- Sees the whole rail and the pole in every pose: the default render camera. -->
-    <camera name="fixed" pos="0 -4.2 1" xyaxes="1 0 0 0 0 1"/>
+    <camera name="fixed" pos="0 -5.6 1" xyaxes="1 0 0 0 0 1"/>
     <camera name="track" mode="targetbody" target="cart" pos="0 -2.5 1.8"/>
     <geom name="floor" type="plane" pos="0 0 -0.05" size="4 4 0.2" material="floor"/>
     <geom name="rail_front" type="capsule" fromto="-2 -0.07 1 2 -0.07 1" size="0.02"

@@ -1,0 +1,230 @@
+"""The Reacher benchmark of seeds 003 and 004: a double-jointed arm tracks a moving goal."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from ddpg_envs.mujoco import mujoco
+from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.physics import Physics
+from ddpg_envs.mujoco.shaping import Tolerance, distance
+from ddpg_envs.mujoco.task import Task
+
+CONTROL_TIMESTEP = 0.02  # two 0.01 s physics steps per action; 1000 steps are 20 s
+#: The benchmark's reward: +0.1 for each step with the hand inside the goal region.
+REWARD_IN_GOAL = 0.1
+#: Radius (m) of the goal region, a sphere around the goal's centre; the arm is 1 m long.
+GOAL_RADIUS = 0.1
+# The goal circles the shoulder's vertical axis; every point of its path is within reach.
+GOAL_ORBIT_RADIUS = (0.4, 0.7)  # m
+GOAL_HEIGHT = (0.2, 0.6)  # m above the shoulder
+GOAL_ANGULAR_SPEED = (0.2, 0.8)  # rad/s, either direction
+# Start pose: any heading, the rest of the arm bent at random.
+START_PITCH = 1.0  # rad, shoulder and elbow pitch uniform in +-this
+START_ROLL = 0.5  # rad, elbow roll
+#: Score that solves the benchmark: average over the arms, then over 100 consecutive episodes.
+SOLVED_SCORE = 30.0
+SOLVED_WINDOW = 100
+LINKS = ("link1", "link2")
+OBSERVATION_SIZE = 33
+
+
+class ArmReacher(Task):
+    """Start state, moving goal, observation and reward of the Reacher benchmark."""
+
+    control_timestep = CONTROL_TIMESTEP
+
+    def __init__(self) -> None:
+        self._in_goal = Tolerance((0.0, GOAL_RADIUS))  # the indicator of the goal sphere
+        # radius, height, angular speed, phase at t = 0, as Python floats: numpy scalars would
+        # make goal_at several times slower; the speed also lives in an array for observation()
+        self._orbit = (0.5, 0.4, 0.0, 0.0)
+        self._speed = np.zeros(1)
+        self._bound_to: Physics | None = None
+
+    def _bind(self, physics: Physics) -> None:
+        model, data = physics.model, physics.data
+        self._links = [physics.body_id(name) for name in LINKS]
+        self._mocap = int(model.body_mocapid[physics.body_id("goal")])
+        self._goal = data.mocap_pos[self._mocap]  # live views into MjData ...
+        self._hand = data.site_xpos[physics.site_id("hand")]
+        # ... and the observation's pieces in order, so that one concatenate builds it.
+        self._velocities = [np.zeros(6) for _ in LINKS]  # filled by mj_objectVelocity
+        self._pieces = []
+        for body, velocity in zip(self._links, self._velocities, strict=True):
+            self._pieces += [data.xipos[body], data.xquat[body], velocity]
+        self._pieces += [self._goal, self._hand, self._speed]
+        self._body_type = int(mujoco.mjtObj.mjOBJ_BODY)
+        self._bound_to = physics
+
+    def goal_at(self, time: float) -> tuple[float, float, float]:
+        """The goal's centre at ``time`` seconds into the episode."""
+        radius, height, speed, phase = self._orbit
+        angle = phase + speed * time
+        return radius * math.cos(angle), radius * math.sin(angle), height
+
+    @property
+    def goal_angular_speed(self) -> float:
+        """rad/s about the vertical axis; positive is counter-clockwise seen from above."""
+        return self._orbit[2]
+
+    def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
+        if self._bound_to is not physics:
+            self._bind(physics)
+        data = physics.data
+        data.qpos[:] = (
+            rng.uniform(-math.pi, math.pi),
+            rng.uniform(-START_PITCH, START_PITCH),
+            rng.uniform(-START_PITCH, START_PITCH),
+            rng.uniform(-START_ROLL, START_ROLL),
+        )
+        speed = float(rng.uniform(*GOAL_ANGULAR_SPEED) * rng.choice((-1.0, 1.0)))
+        self._orbit = (
+            float(rng.uniform(*GOAL_ORBIT_RADIUS)),
+            float(rng.uniform(*GOAL_HEIGHT)),
+            speed,
+            float(rng.uniform(-math.pi, math.pi)),
+        )
+        self._speed[0] = speed
+        self._goal[:] = self.goal_at(0.0)
+        # The env's forward() after this computes poses and velocities for the first observation.
+
+    def after_step(self, physics: Physics) -> None:
+        self._goal[:] = self.goal_at(float(physics.data.time))
+        physics.kinematics(velocities=True)  # link poses and velocities at the current instant
+
+    def observation(self, physics: Physics) -> np.ndarray:
+        if self._bound_to is not physics:
+            self._bind(physics)
+        model, data = physics.model, physics.data
+        for body, velocity in zip(self._links, self._velocities, strict=True):
+            # angular then linear velocity of the link's centre of mass, world frame
+            mujoco.mj_objectVelocity(model, data, self._body_type, body, velocity, 0)
+        return np.concatenate(self._pieces)
+
+    def hand_to_goal(self, physics: Physics) -> float:
+        """Distance (m) from the hand to the goal's centre."""
+        if self._bound_to is not physics:
+            self._bind(physics)
+        return distance(self._hand, self._goal)
+
+    def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
+        gap = self.hand_to_goal(physics)
+        in_goal = self._in_goal(gap)
+        return REWARD_IN_GOAL * in_goal, {"in_goal": in_goal, "hand_to_goal": gap}
+
+
+class ArmReacherEnv(MujocoTaskEnv):
+    """A double-jointed arm in 3-D must keep its hand inside a goal region that moves.
+
+    The Reacher benchmark of seeds 003 and 004 (SPEC section 5) on our own model: two links of
+    0.5 m, a shoulder of two hinges (yaw about the vertical, pitch) and an elbow of two hinges
+    (pitch, roll), no gravity. The goal, a sphere of radius 0.1 m, circles the shoulder's
+    vertical axis at constant speed. Registered as ``ddpg_envs/ArmReacher-v0``;
+    ``gym.make_vec("ddpg_envs/ArmReacher-v0", num_envs=20)`` gives the 20-arm version (each arm
+    its own env and goal), and :func:`solved` tells whether a score history solves it.
+
+    ## Action space
+    ``Box(-1, 1, (4,), float32)``: torques on shoulder yaw, shoulder pitch, elbow pitch and
+    elbow roll, scaled by the gears 20, 20, 10 and 10 N m. Values outside [-1, 1] are clipped;
+    NaN, inf or a wrong shape raise ``ValueError``.
+
+    ## Observation space
+    ``Box(-mjMAXVAL, mjMAXVAL, (33,), float64)``, world frame with the shoulder at the origin:
+
+    | index | observation                                                  | unit  |
+    |-------|--------------------------------------------------------------|-------|
+    | 0-2   | link 1 centre of mass position                               | m     |
+    | 3-6   | link 1 orientation, quaternion (w, x, y, z)                  |       |
+    | 7-9   | link 1 angular velocity                                      | rad/s |
+    | 10-12 | link 1 centre of mass velocity                               | m/s   |
+    | 13-25 | the same 13 numbers for link 2                               |       |
+    | 26-28 | goal centre position                                         | m     |
+    | 29-31 | hand position                                                | m     |
+    | 32    | goal angular speed about the vertical axis (sign = direction)| rad/s |
+
+    ## Rewards (per step, 0 or 0.1)
+    ``0.1 * tolerance(d, bounds=(0, 0.1))``: +0.1 for each step that the hand is within 0.1 m
+    of the goal's centre, the benchmark's reward (so no action cost, unlike the other tasks of
+    the suite: the benchmark's scores stay comparable). The best episode scores 100; "solved"
+    is an average of 30. ``info`` has ``in_goal`` (0 or 1) and ``hand_to_goal`` (m).
+
+    ## Starting state
+    Shoulder yaw ``U(-pi, pi)``, shoulder and elbow pitch ``U(-1, 1)`` rad, elbow roll
+    ``U(-0.5, 0.5)`` rad, at rest. The goal's orbit: radius ``U(0.4, 0.7)`` m, height
+    ``U(0.2, 0.6)`` m, angular speed ``U(0.2, 0.8)`` rad/s in a random direction, random start
+    angle. All drawn from the env's seeded generator.
+
+    ## Episode end
+    Truncated after 1000 steps (20 s; the registry's ``max_episode_steps``); never terminated.
+    A simulation blow-up ends the episode with ``truncated=True`` and ``info["physics_error"]``.
+
+    ## Arguments
+    - ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"`` (needs a display).
+    - ``width``, ``height`` (480): image size for ``"rgb_array"``.
+    - ``camera`` (``"fixed"``): a view of the whole workspace from the front, above.
+    """
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        width: int = DEFAULT_RENDER_SIZE,
+        height: int = DEFAULT_RENDER_SIZE,
+        camera: int | str | None = "fixed",
+    ) -> None:
+        super().__init__(
+            Physics.from_asset("arm_reacher.xml"),
+            ArmReacher(),
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+        )
+
+
+def episodes_to_solve(
+    scores: Sequence[float] | np.ndarray,
+    target: float = SOLVED_SCORE,
+    window: int = SOLVED_WINDOW,
+) -> int | None:
+    """The number of episodes after which the benchmark was first solved, else ``None``.
+
+    Args:
+        scores: per-episode scores, either ``(episodes,)`` already averaged over the arms or
+            ``(episodes, arms)``, which is averaged over the arms first.
+        target: the average score that solves the benchmark (+30).
+        window: consecutive episodes the average is taken over (100).
+
+    Returns:
+        The count of episodes up to the end of the first window whose average is at least
+        ``target`` (so at least ``window``), or ``None`` when no window qualifies.
+    """
+    values = np.asarray(scores, dtype=np.float64)
+    if values.ndim == 2:
+        values = values.mean(axis=1)
+    if values.ndim != 1:
+        raise ValueError(
+            f"scores must have shape (episodes,) or (episodes, arms), got {values.shape}"
+        )
+    if not np.all(np.isfinite(values)):
+        raise ValueError("scores must be finite")
+    if values.shape[0] < window:
+        return None
+    cumulative = np.concatenate(([0.0], np.cumsum(values)))
+    averages = (cumulative[window:] - cumulative[:-window]) / window
+    # A tolerance of a few ulps keeps an exact +30 average from failing by rounding.
+    hits = np.flatnonzero(averages >= target - 1e-9 * max(1.0, abs(target)))
+    return int(hits[0]) + window if hits.size else None
+
+
+def solved(
+    scores: Sequence[float] | np.ndarray,
+    target: float = SOLVED_SCORE,
+    window: int = SOLVED_WINDOW,
+) -> bool:
+    """Whether ``scores`` meets "solved": an average of at least +30 over 100 consecutive
+    episodes, each episode's score averaged over the arms. See :func:`episodes_to_solve`."""
+    return episodes_to_solve(scores, target, window) is not None
