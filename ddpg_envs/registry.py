@@ -15,11 +15,14 @@ from this table by the code that adds them, so that no second list of ids exists
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
+
+from ddpg_envs.wrappers.pixels import PAPER_REPEAT
 
 NAMESPACE = "ddpg_envs"
 
@@ -68,6 +71,82 @@ ENV_TABLE: tuple[EnvEntry, ...] = (
     ),
     EnvEntry("CartpoleSwingupSparse-v0", _CARTPOLE, 1000, {"swing_up": True, "sparse": True}),
     EnvEntry("CartpoleBalanceSparse-v0", _CARTPOLE, 1000, {"swing_up": False, "sparse": True}),
+    # MuJoCo task suite (ddpg_envs/mujoco): the other low-dimensional rows of the paper's
+    # Table 1. Variants are kwargs of one env class each.
+    EnvEntry(
+        "Reacher-v0",
+        "ddpg_envs.mujoco.reacher:ReacherEnv",
+        1000,
+        {"random_target": True},
+        paper_task="reacher",
+    ),
+    EnvEntry(
+        "FixedReacher-v0",
+        "ddpg_envs.mujoco.reacher:ReacherEnv",
+        1000,
+        {"random_target": False},
+        paper_task="fixedReacher",
+    ),
+    EnvEntry(
+        "Cheetah-v0",
+        "ddpg_envs.mujoco.cheetah:CheetahEnv",
+        1000,
+        {"stiff_joints": True},
+        paper_task="cheetah",
+    ),
+    EnvEntry(
+        "HardCheetah-v0",
+        "ddpg_envs.mujoco.cheetah:CheetahEnv",
+        1000,
+        {"stiff_joints": False},
+        paper_task="hardCheetah",
+    ),
+    EnvEntry("Walker-v0", "ddpg_envs.mujoco.walker:WalkerEnv", 1000, paper_task="walker2d"),
+    # The Reacher benchmark of seeds 003/004 (not in Table 1); make_vec(..., num_envs=20) for
+    # the 20-arm version.
+    EnvEntry("ArmReacher-v0", "ddpg_envs.mujoco.arm_reacher:ArmReacherEnv", 1000),
+    EnvEntry(
+        "Gripper-v0",
+        "ddpg_envs.mujoco.gripper:GripperEnv",
+        1000,
+        {"randomize": False},
+        paper_task="gripper",
+    ),
+    EnvEntry(
+        "GripperRandom-v0",
+        "ddpg_envs.mujoco.gripper:GripperEnv",
+        1000,
+        {"randomize": True},
+        paper_task="gripperRandom",
+    ),
+    # GripperRandom in gymnasium-robotics' goal-conditioned form (Dict obs), for HER.
+    EnvEntry("GripperGoal-v0", "ddpg_envs.mujoco.gripper:GripperGoalEnv", 1000),
+    # PyBullet tasks (ddpg_envs/bullet): the Franka Panda Jenga family of seed 002.
+    # 3000 steps: the paper's episode limit. JengaTarget-v0 draws the target per episode and
+    # shows it in the observation (the authors' "dynamic input"; pass target=... to fix it).
+    # JengaPlace-v0 is goal-conditioned for HER and uses ee_delta control, the mode users train
+    # first; 600 steps = 10 simulated seconds, time to reach, push and settle at ~0.45 m/s.
+    EnvEntry(
+        "Jenga-v0",
+        "ddpg_envs.bullet.jenga:JengaEnv",
+        3000,
+        {"target": "middle"},
+        simulator="bullet",
+    ),
+    EnvEntry(
+        "JengaTarget-v0",
+        "ddpg_envs.bullet.jenga:JengaEnv",
+        3000,
+        {"target": "random"},
+        simulator="bullet",
+    ),
+    EnvEntry(
+        "JengaPlace-v0",
+        "ddpg_envs.bullet.jenga:JengaPlaceEnv",
+        600,
+        {"target": "middle", "control_mode": "ee_delta"},
+        simulator="bullet",
+    ),
 )
 
 
@@ -85,9 +164,46 @@ def entry(env_id: str) -> EnvEntry:
     raise KeyError(f"{env_id!r} is not a ddpg_envs id; known ids: {env_ids()}")
 
 
+PIXEL_SUFFIX = "Pixels"
+PIXEL_ENTRY_POINT = "ddpg_envs.wrappers.pixels:make_pixel_env"
+
+
+def pixel_entry(e: EnvEntry) -> EnvEntry:
+    """The pixel version of the row ``e``: ``<Task>-vN`` becomes ``<Task>Pixels-vN``.
+
+    It makes ``e``'s id (with its own time limit in simulator steps) and wraps it in
+    :class:`~ddpg_envs.wrappers.PixelObservation` with the paper's protocol (3 sub-steps per
+    action, each rendered at 64x64, stacked into 9x64x64 uint8). Its limit in agent steps is
+    ``ceil(e.max_episode_steps / 3)`` (1000 -> 334): the wrapped task truncates at exactly
+    ``e.max_episode_steps`` simulator steps, in the middle of the last agent step.
+    """
+    base, sep, version = e.name.rpartition("-v")
+    if not sep or not base:
+        raise ValueError(f"{e.name!r} does not end in a version '-vN'")
+    return EnvEntry(
+        f"{base}{PIXEL_SUFFIX}-v{version}",
+        PIXEL_ENTRY_POINT,
+        math.ceil(e.max_episode_steps / PAPER_REPEAT),
+        {"env_id": e.id},
+        simulator=e.simulator,
+        paper_task=e.paper_task,
+    )
+
+
+def pixel_entries() -> tuple[EnvEntry, ...]:
+    """The pixel version of every row of :data:`ENV_TABLE`, in table order."""
+    return tuple(pixel_entry(e) for e in ENV_TABLE)
+
+
+def pixel_env_ids(simulator: str | None = None) -> list[str]:
+    """All registered pixel ids, optionally of one simulator only."""
+    return [e.id for e in pixel_entries() if simulator is None or e.simulator == simulator]
+
+
 def register_all() -> None:
-    """Registers every row of :data:`ENV_TABLE`; calling it again changes nothing."""
-    for e in ENV_TABLE:
+    """Registers every row of :data:`ENV_TABLE` and its pixel version; calling it again changes
+    nothing."""
+    for e in (*ENV_TABLE, *pixel_entries()):
         if e.id in gym.registry:
             continue
         gym.register(

@@ -1,0 +1,9 @@
+"""PyBullet tasks: the Franka Panda Jenga family of seed 002 (see :mod:`ddpg_envs.bullet.jenga`).
+
+Layout as panda-gym's: :mod:`.sim` owns one PyBullet server, :mod:`.robot` the Panda arm,
+:mod:`.task` the Jenga scene, :mod:`.jenga` the Gymnasium envs that compose them.
+"""
+
+from ddpg_envs.bullet.jenga import JengaEnv, JengaPlaceEnv
+
+__all__ = ["JengaEnv", "JengaPlaceEnv"]

@@ -1,0 +1,588 @@
+"""The Franka Panda Jenga tasks of seed 002 (``Jenga-v0``, ``JengaTarget-v0``, ``JengaPlace-v0``).
+
+The env composes three parts, as panda-gym does: a :class:`~ddpg_envs.bullet.sim.BulletSim` (one
+``DIRECT`` PyBullet server per env), a :class:`~ddpg_envs.bullet.robot.Panda` and a
+:class:`~ddpg_envs.bullet.task.JengaTask`. The scene is built once in the constructor; ``reset``
+restores a snapshot of the freshly built world and then sets the seeded start poses, so that an
+episode depends only on its seed and actions, not on what ran before in the same world.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+from gymnasium import spaces
+
+from ddpg_envs.bullet.robot import CONTROL_MODES, STOW_POSE, Panda
+from ddpg_envs.bullet.sim import BulletSim
+from ddpg_envs.bullet.task import TABLE_TOP, TARGETS, JengaTask
+from ddpg_envs.core import ActionChecker
+
+# ---- defaults the paper left open (reasons in the JengaEnv docstring) ----
+TIME_STEP = 1.0 / 240.0  # PyBullet's default physics step
+N_SUBSTEPS = 4  # -> 60 actions per simulated second
+JOINT_NOISE = 0.02  # rad, uniform, on each arm joint's start angle
+BLOCK_NOISE = 0.01  # m, uniform, on each block's start x and y
+BLOCK_SPACING = 0.1  # m between block centres
+ROBOT_BASE = (-0.65, 0.0, TABLE_TOP)  # on the table, near its -x edge
+ROW_CENTER = (-0.1, 0.0)  # the middle block, 0.55 m in front of the arm's base
+# Camera: a fixed three-quarter view from the front-left that frames the raised arm and all
+# three blocks, none hiding another (the point looked at in m, distance m, angles degrees).
+DEFAULT_CAMERA: dict[str, Any] = {
+    "target": (-0.35, 0.0, 0.9),
+    "distance": 1.6,
+    "yaw": 125.0,
+    "pitch": -30.0,
+    "fov": 60.0,
+}
+CAMERA_NEAR, CAMERA_FAR = 0.05, 5.0
+DEFAULT_RENDER_SIZE = 64
+# An observation vector longer than this (Euclidean norm over m, m/s, rad/s) means the solver blew
+# up; such a state ends the episode and is never returned, so it also bounds every entry of the
+# observation space.
+BLOWUP_LIMIT = 1e3
+# No part of the hand or fingers is farther than 0.27 m from the end-effector point (the corners
+# of their bounding boxes over random arm poses), and no point of a block farther than 0.08 m from
+# its centre: beyond 0.4 m the gripper cannot touch the target, and Bullet is not asked.
+CONTACT_RANGE = 0.4  # m
+# Observation layout.
+BLOCK_OBS = 9  # position, linear velocity, angular velocity
+BASE_OBS = 3 * BLOCK_OBS + 7 + 14  # blocks, ee position + quaternion, joint angles + velocities
+TARGET_CHOICES = (*TARGETS, "random")
+
+
+class JengaEnv(gym.Env):
+    """Touch the target Jenga block with the Panda's gripper, disturbing the other two.
+
+    The paper's task (``Jenga-v0``) with ``target="middle"``: a Franka Panda with a fixed base on a
+    table faces three Jenga blocks (0.15 x 0.05 x 0.03 m, 0.05 kg, inertia computed by Bullet from
+    the box) standing upright in a row 0.1 m apart, 0.55 m in front of its base. "Left" is +y,
+    on the arm's left when it looks along +x.
+
+    ## Action space
+    ``Box(-1, 1, (n,), float32)``; NaN, infinite or wrongly shaped actions raise ``ValueError``,
+    finite values outside the bounds are clipped.
+
+    ================  ===  ===========================================================
+    control_mode      n    meaning of action ``a``
+    ================  ===  ===========================================================
+    ``torque``        7    joint torques ``a * torque_scale * effort_limit`` (87 N m for
+                           joints 1-4, 12 N m for 5-7), held for the whole action,
+                           velocity motors off (the paper)
+    ``joint_velocity`` 7   target joint velocities ``a * velocity_limit`` (2.175 / 2.61
+                           rad/s), motors at the effort limits
+    ``ee_delta``      3    end-effector target ``current + a * ee_step`` (m, world x, y,
+                           z) through Bullet's inverse kinematics and position motors,
+                           gripper kept pointing down, hand across the row of blocks;
+                           the motors lag: about 70 % of each step is done within it
+    ================  ===  ===========================================================
+
+    ## Observation space
+    ``Box(-1e3, 1e3, (48,), float64)``, 51 with ``target_in_obs`` (a state beyond the bounds
+    ends the episode, see below, and is never returned):
+
+    =======  =========================================================================
+    index    content
+    =======  =========================================================================
+    0-8      left block: position (3, m), linear velocity (3, m/s), angular velocity (3)
+    9-17     middle block, same layout
+    18-26    right block, same layout
+    27-29    end effector (point between the finger tips) position, m
+    30-33    end effector orientation quaternion (x, y, z, w)
+    34-40    arm joint angles, rad (joints 1-7)
+    41-47    arm joint velocities, rad/s
+    48-50    (``target_in_obs`` only) one-hot target: left, middle, right
+    =======  =========================================================================
+
+    ## Rewards
+    Per step ``-(d_GT + d_A + d_B)`` (SPEC section 4, the paper's ``-(d_GM + d_LD + d_RD)``):
+    ``d_GT`` the distance from the end effector to the target block's centre, ``d_A``, ``d_B`` the
+    displacements of the two other blocks' centres from their start positions. ``info`` holds
+    ``d_gripper_target`` and ``d_left`` / ``d_middle`` / ``d_right`` (every block's displacement;
+    the target's own is not in the reward).
+
+    ## Starting state
+    Arm in Franka's stowed "ready" pose ``(0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4)`` plus uniform
+    noise of ``joint_noise`` rad per joint, at rest; fingers open; blocks upright at rest with
+    uniform noise of ``block_noise`` m in x and y.
+
+    ## Episode end
+    * terminated when the hand or a finger touches the target block (Bullet's contact points),
+      ``info["is_success"] = 1.0`` (as gymnasium-robotics, a float);
+    * truncated at 3000 steps by the registered ``TimeLimit`` (``max_episode_steps``);
+    * truncated, with ``info["failure"] = "block_off_table"`` and ``info["off_table"]`` naming the
+      blocks, when a block falls below the table top. Truncated, not terminated: the reward is a
+      per-step penalty, so a terminal state would let an agent escape it by knocking a block off;
+    * truncated, with ``info["physics_error"]`` stating what blew up, when the state becomes
+      non-finite or absurdly large (norm above 1e3); the last valid observation and reward are
+      returned, and the next ``reset`` builds a new world.
+
+    ## Arguments (the paper left these open; defaults and why)
+    * ``target`` = ``"middle"``: the paper's; ``"left"``, ``"right"``, or ``"random"`` (drawn
+      per episode, or chosen with ``reset(options={"target": ...})``), the authors' wished-for
+      "dynamic input".
+    * ``target_in_obs`` = ``None``: appends the one-hot target; ``None`` means "only if the target
+      is random" (a fixed target needs no input).
+    * ``control_mode`` = ``"torque"``: the paper's action.
+    * ``time_step`` = 1/240 s: PyBullet's default, which a custom env like the authors' uses
+      unless it says otherwise; ``n_substeps`` = 4: 60 actions per second, a usual rate for
+      torque-level control, so the 3000-step episode lasts 50 simulated seconds.
+    * ``torque_scale`` = 1: action 1 is the URDF effort limit, so every joint can beat gravity
+      (see :mod:`ddpg_envs.bullet.robot` for the "top joint" investigation).
+    * ``gravity_compensation`` = ``False``: the paper's agent commanded raw torques.
+    * ``joint_noise`` = 0.02 rad, ``block_noise`` = 0.01 m: small, so the scene stays the paper's
+      while the start state is not a single point.
+    * ``block_spacing`` = 0.1 m: leaves 5 cm between blocks, narrower than the open hand's width,
+      so touching only the target needs care, as in the paper's figure 1.
+    * ``cap_joint_velocity`` = ``True``: joint speeds capped at 2.61 rad/s, the URDF's largest
+      velocity limit; uncapped, the wrist reaches 100 rad/s and passes its joint limits.
+    * ``ee_step`` = 0.01 m (``ee_delta`` only): 0.6 m/s commanded at full action and 60 Hz
+      (about 0.45 m/s achieved), half of panda-gym's 1.25 m/s, as the blocks stand 5 cm apart.
+    * ``render_mode`` ``"rgb_array"`` with ``width`` = ``height`` = 64: CPU TinyRenderer, fixed
+      camera, rendered at the requested size (not resized).
+    * ``camera`` = ``None``: overrides of :data:`DEFAULT_CAMERA` (``target``, ``distance``,
+      ``yaw``, ``pitch``, ``fov``), a fixed three-quarter view of the arm and the blocks.
+    * ``render_meshes`` = ``"coarse"``: the Panda is drawn with its collision meshes (40 times
+      fewer triangles than its visual meshes, about 10 times the frame rate; at 64x64 pixels the
+      detail does not show); ``"full"`` draws the detailed meshes. Physics is the same either
+      way, and an env without ``render_mode`` loads no visual meshes at all (4 times faster to
+      make).
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["rgb_array"],
+        "render_fps": round(1.0 / (TIME_STEP * N_SUBSTEPS)),
+    }
+
+    def __init__(
+        self,
+        target: str = "middle",
+        target_in_obs: bool | None = None,
+        control_mode: str = "torque",
+        time_step: float = TIME_STEP,
+        n_substeps: int = N_SUBSTEPS,
+        torque_scale: float = 1.0,
+        gravity_compensation: bool = False,
+        joint_noise: float = JOINT_NOISE,
+        block_noise: float = BLOCK_NOISE,
+        block_spacing: float = BLOCK_SPACING,
+        ee_step: float = 0.01,
+        cap_joint_velocity: bool = True,
+        render_mode: str | None = None,
+        width: int = DEFAULT_RENDER_SIZE,
+        height: int = DEFAULT_RENDER_SIZE,
+        render_meshes: str = "coarse",
+        camera: Mapping[str, Any] | None = None,
+    ) -> None:
+        # Everything needed to rebuild this env in a copy or another process.
+        self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        if target not in TARGET_CHOICES:
+            raise ValueError(
+                f"{type(self).__name__}: target must be one of {TARGET_CHOICES}, got {target!r}"
+            )
+        if control_mode not in CONTROL_MODES:
+            raise ValueError(
+                f"{type(self).__name__}: control_mode must be one of {CONTROL_MODES}, "
+                f"got {control_mode!r}"
+            )
+        if not (isinstance(n_substeps, int | np.integer) and n_substeps >= 1):
+            raise ValueError(
+                f"{type(self).__name__}: n_substeps must be an int >= 1, got {n_substeps!r}"
+            )
+        if joint_noise < 0:
+            raise ValueError(f"{type(self).__name__}: joint_noise must be >= 0, got {joint_noise}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(
+                f"{type(self).__name__}: render_mode must be None or one of "
+                f"{self.metadata['render_modes']}, got {render_mode!r}"
+            )
+        if not (int(width) >= 1 and int(height) >= 1):
+            raise ValueError(
+                f"{type(self).__name__}: width and height must be >= 1, got {width}x{height}"
+            )
+        if render_meshes not in ("full", "coarse"):
+            raise ValueError(
+                f"{type(self).__name__}: render_meshes must be 'full' or 'coarse', "
+                f"got {render_meshes!r}"
+            )
+        unknown = set(camera or {}) - set(DEFAULT_CAMERA)
+        if unknown:
+            raise ValueError(
+                f"{type(self).__name__}: unknown camera keys {sorted(unknown)}; "
+                f"known: {sorted(DEFAULT_CAMERA)}"
+            )
+        self.camera = {**DEFAULT_CAMERA, **(camera or {})}
+        self.target = target
+        self.target_in_obs = (target == "random") if target_in_obs is None else bool(target_in_obs)
+        self.n_substeps = int(n_substeps)
+        self.joint_noise = float(joint_noise)
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+        self.control_dt = float(time_step) * self.n_substeps
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.control_dt)}
+
+        self._stow = np.array(STOW_POSE)
+        self._build()
+
+        # float32 as the MuJoCo tasks of this package (and SB3's policies); checked in float64.
+        self.action_space = spaces.Box(-1.0, 1.0, (self.robot.action_dim,), np.float32)
+        self._check_action = ActionChecker(self.action_space, type(self).__name__)
+        self.observation_space = self._make_observation_space()
+        self._target_index = TARGETS.index("middle" if target == "random" else target)
+        self._one_hot = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+        self._last_obs: Any = None
+        self._last_reward = 0.0
+        cam = self.camera
+        self._view = p.computeViewMatrixFromYawPitchRoll(
+            cam["target"], cam["distance"], cam["yaw"], cam["pitch"], 0.0, 2
+        )
+        self._projection = p.computeProjectionMatrixFOV(
+            cam["fov"], self.width / self.height, CAMERA_NEAR, CAMERA_FAR
+        )
+
+    def _build(self) -> None:
+        """Builds the world: a new Bullet server with the scene, and its start snapshot."""
+        kw = self._init_kwargs
+        # Without a camera the visual meshes are dead weight: most of the build time.
+        visuals = kw["render_meshes"] if kw["render_mode"] is not None else "none"
+        self.sim = BulletSim(kw["time_step"], self.n_substeps)
+        self.task = JengaTask(
+            self.sim, ROW_CENTER, kw["block_spacing"], kw["block_noise"], visuals=visuals
+        )
+        self.robot = Panda(
+            self.sim,
+            ROBOT_BASE,
+            control_mode=kw["control_mode"],
+            torque_scale=kw["torque_scale"],
+            gravity_compensation=kw["gravity_compensation"],
+            ee_step=kw["ee_step"],
+            cap_joint_velocity=kw["cap_joint_velocity"],
+            visuals=visuals,
+        )
+        self.robot.reset(self._stow)
+        # The snapshot every reset starts from: it also clears Bullet's contact caches, which
+        # would otherwise carry warm-start data from the previous episode into the next.
+        self._initial_state = self.sim.save_state()
+        self._broken = False
+
+    # ------------------------------------------------------------------ spaces and observation
+    def _obs_dim(self) -> int:
+        return BASE_OBS + (3 if self.target_in_obs else 0)
+
+    def _make_observation_space(self) -> spaces.Space:
+        return spaces.Box(-BLOWUP_LIMIT, BLOWUP_LIMIT, (self._obs_dim(),), np.float64)
+
+    def _flat_observation(
+        self, block_flat: list[float]
+    ) -> tuple[np.ndarray, tuple[float, float, float]]:
+        """The flat layout of the class docstring (one numpy conversion of one Python list),
+        and the end-effector position."""
+        ee_pos, ee_orn = self.robot.ee_pose()
+        q, qd = self.robot.joint_state()
+        values = block_flat
+        values += ee_pos
+        values += ee_orn
+        values += q
+        values += qd
+        if self.target_in_obs:
+            values += self._one_hot[self._target_index]
+        return np.array(values), ee_pos
+
+    @property
+    def target_block(self) -> int:
+        """The Bullet body id of this episode's target block."""
+        return self.task.blocks[self._target_index]
+
+    @property
+    def target_name(self) -> str:
+        return TARGETS[self._target_index]
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._ensure_open()
+        options = options or {}
+        unknown = set(options) - {"target"}
+        if unknown:
+            raise ValueError(f"{type(self).__name__}.reset: unknown options {sorted(unknown)}")
+        if "target" in options:
+            if options["target"] not in TARGETS:
+                raise ValueError(
+                    f"{type(self).__name__}.reset: options['target'] must be one of {TARGETS}, "
+                    f"got {options['target']!r}"
+                )
+            self._target_index = TARGETS.index(options["target"])
+        elif self.target == "random":
+            self._target_index = int(self.np_random.integers(3))
+        if self._broken:
+            # After a blow-up, restoring the snapshot is not enough (NaN lingers in Bullet's
+            # broadphase and caches): start over in a new world.
+            self.sim.close()
+            self._build()
+        self.sim.restore_state(self._initial_state)
+        q0 = self._stow + self.np_random.uniform(-self.joint_noise, self.joint_noise, 7)
+        self.robot.reset(np.clip(q0, self.robot.lower, self.robot.upper))
+        self.task.reset(self.np_random)
+        self._reset_goal()
+        obs, reward, info = self._evaluate(*self.task.read())
+        self._last_obs, self._last_reward = obs, reward
+        return self._copy_obs(obs), info
+
+    def step(self, action):
+        if self.sim.client < 0:
+            self._ensure_open()  # raises
+        if self._last_obs is None:
+            raise RuntimeError(f"{type(self).__name__}: call reset() before step()")
+        a = self._check_action(action)
+        self.robot.set_action(a)
+        self.sim.step()  # all n_substeps physics steps in one call
+        positions, block_flat = self.task.read()
+        obs, reward, info = self._evaluate(positions, block_flat)
+        error = self._blowup(obs)
+        if error is not None:
+            # The new state is garbage: hand back the last valid one and end the episode.
+            info = {"physics_error": error}
+            self._broken = True
+            return self._copy_obs(self._last_obs), self._last_reward, False, True, info
+        terminated = self._terminated(info)
+        truncated = False
+        off = JengaTask.off_table(positions)
+        if off and not terminated:
+            truncated = True
+            info["failure"] = "block_off_table"
+            info["off_table"] = [TARGETS[i] for i in off]
+        # Returned without a copy: `obs` is a new array every step, and the env only reads it.
+        self._last_obs, self._last_reward = obs, reward
+        return obs, reward, terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        self._ensure_open()
+        _, _, rgba, _, _ = p.getCameraImage(
+            self.width,
+            self.height,
+            self._view,
+            self._projection,
+            shadow=0,
+            flags=p.ER_NO_SEGMENTATION_MASK,
+            renderer=p.ER_TINY_RENDERER,
+            physicsClientId=self.sim.client,
+        )
+        return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3].copy()
+
+    def close(self) -> None:
+        """Disconnects this env's own Bullet server; calling it again does nothing."""
+        sim = getattr(self, "sim", None)
+        if sim is not None:
+            sim.close()
+
+    # ------------------------------------------------------------------ task logic
+    def _reset_goal(self) -> None:
+        """Hook for goal-conditioned variants; the touch task has no goal."""
+
+    def _evaluate(
+        self,
+        positions: list[tuple[float, float, float]],
+        block_flat: list[float],
+    ) -> tuple[Any, float, dict[str, Any]]:
+        """Observation, reward and info of the current state."""
+        obs, ee_pos = self._flat_observation(block_flat)
+        t = self._target_index
+        d_target = math.dist(ee_pos, positions[t])
+        disp = self.task.displacements(positions)
+        reward = -(d_target + sum(disp) - disp[t])
+        touched = d_target < CONTACT_RANGE and self.robot.gripper_touches(self.task.blocks[t])
+        info = {
+            "d_gripper_target": d_target,
+            "d_left": disp[0],
+            "d_middle": disp[1],
+            "d_right": disp[2],
+            "target": TARGETS[t],
+            "touched": touched,
+            "is_success": float(touched),
+        }
+        return obs, reward, info
+
+    def _terminated(self, info: dict[str, Any]) -> bool:
+        return bool(info["touched"])
+
+    @staticmethod
+    def _blowup(obs: Any) -> str | None:
+        """What is wrong with the state, or None (the goals derive from the same poses)."""
+        flat = obs if isinstance(obs, np.ndarray) else obs["observation"]
+        # One dot product: NaN and inf propagate into it, and a norm within the limit bounds
+        # every entry (the observation space's bounds).
+        if flat @ flat <= BLOWUP_LIMIT * BLOWUP_LIMIT:  # False for NaN as well
+            return None
+        if not np.isfinite(flat).all():
+            return "non-finite state"
+        return f"state norm {math.sqrt(flat @ flat):.3g} exceeds {BLOWUP_LIMIT:g}"
+
+    @staticmethod
+    def _copy_obs(obs: Any) -> Any:
+        if isinstance(obs, dict):
+            return {k: v.copy() for k, v in obs.items()}
+        return obs.copy()
+
+    def _ensure_open(self) -> None:
+        if self.sim.closed:
+            raise RuntimeError(f"{type(self).__name__}: the env is closed")
+
+    # ------------------------------------------------------------------ copies and pickles
+    def _snapshot(self) -> dict[str, Any]:
+        """The dynamic state: enough to continue the episode in a rebuilt world."""
+        c = self.sim.client
+        bodies = []
+        for body in self.task.blocks:
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(body, physicsClientId=c)
+            bodies.append((pos, orn, lin, ang))
+        joints = p.getJointStates(self.robot.body, range(11), physicsClientId=c)
+        return {
+            "bodies": bodies,
+            "joints": [(s[0], s[1]) for s in joints],
+            "start": self.task.start.copy(),
+            "target_index": self._target_index,
+            "rng": None if self._np_random is None else self._np_random.bit_generator.state,
+            "last_obs": None if self._last_obs is None else self._copy_obs(self._last_obs),
+            "last_reward": self._last_reward,
+            "goal": getattr(self, "goal", None),
+        }
+
+    def _restore(self, snap: dict[str, Any]) -> None:
+        c = self.sim.client
+        for body, (pos, orn, lin, ang) in zip(self.task.blocks, snap["bodies"], strict=True):
+            p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=c)
+            p.resetBaseVelocity(body, lin, ang, physicsClientId=c)
+        for j, (q, qd) in enumerate(snap["joints"]):
+            p.resetJointState(self.robot.body, j, q, qd, physicsClientId=c)
+        self.task.start = snap["start"]
+        self._target_index = snap["target_index"]
+        if snap["rng"] is not None:
+            rng = np.random.Generator(np.random.PCG64())
+            rng.bit_generator.state = snap["rng"]
+            self._np_random = rng
+        self._last_obs = snap["last_obs"]
+        self._last_reward = snap["last_reward"]
+        if snap["goal"] is not None:
+            self.goal = snap["goal"]
+
+    def __getstate__(self) -> dict[str, Any]:
+        snapshot = None if self.sim.closed else self._snapshot()
+        return {"init_kwargs": self._init_kwargs, "snapshot": snapshot, "spec": self.spec}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # A new world of its own (never the original's connection), then the same state.
+        type(self).__init__(self, **state["init_kwargs"])
+        self.spec = state["spec"]
+        if state["snapshot"] is None:
+            self.close()
+        else:
+            self._restore(state["snapshot"])
+
+
+GOAL_REGION = ((-0.25, 0.05), (-0.25, 0.25))  # x and y ranges of the goal on the table, m
+DISTANCE_THRESHOLD = 0.05  # m, success radius, as gymnasium-robotics' Fetch tasks
+REWARD_TYPES = ("sparse", "dense")
+
+
+class JengaPlaceEnv(JengaEnv):
+    """Push or carry the target block to a goal place on the table (``JengaPlace-v0``).
+
+    The task the paper's authors wanted and did not get to, in gymnasium-robotics' goal-conditioned
+    form, so that Stable-Baselines3's ``HerReplayBuffer`` works on it.
+
+    ## Observation space
+    ``Dict(observation=Box(48 or 51), achieved_goal=Box(2), desired_goal=Box(2))``:
+    ``observation`` is :class:`JengaEnv`'s flat layout; ``achieved_goal`` the target block's
+    (x, y) on the table; ``desired_goal`` the goal's (x, y). The goal is a place, not a height: a
+    block may arrive standing or lying.
+
+    ## Rewards
+    ``compute_reward(achieved_goal, desired_goal, info)``, vectorized over leading batch axes as in
+    gymnasium-robotics: ``"sparse"`` (default, as Fetch): ``-(d > distance_threshold)``;
+    ``"dense"``: ``-d``, with ``d`` the (x, y) distance. It depends on the goals only (HER
+    relabels them), so disturbing the other blocks is not penalized here.
+
+    ## Starting state
+    As :class:`JengaEnv`; the goal is drawn uniformly in x in [-0.25, 0.05] m and y in
+    [-0.25, 0.25] m, at least ``distance_threshold`` away from the target's start.
+
+    ## Episode end
+    Not terminated at success or contact (as gymnasium-robotics); ``info["is_success"]`` is 1.0
+    within ``distance_threshold``; truncated by the time limit, a block off the table or a physics
+    error, as :class:`JengaEnv`.
+
+    ## Arguments
+    :class:`JengaEnv`'s, plus ``reward_type`` (``"sparse"``) and ``distance_threshold``
+    (0.05 m, Fetch's).
+    """
+
+    def __init__(
+        self,
+        reward_type: str = "sparse",
+        distance_threshold: float = DISTANCE_THRESHOLD,
+        **kwargs: Any,
+    ) -> None:
+        if reward_type not in REWARD_TYPES:
+            raise ValueError(
+                f"JengaPlaceEnv: reward_type must be one of {REWARD_TYPES}, got {reward_type!r}"
+            )
+        if not distance_threshold > 0:
+            raise ValueError(
+                f"JengaPlaceEnv: distance_threshold must be positive, got {distance_threshold}"
+            )
+        self.reward_type = reward_type
+        self.distance_threshold = float(distance_threshold)
+        self.goal = np.zeros(2)
+        super().__init__(**kwargs)
+        self._init_kwargs.update(reward_type=reward_type, distance_threshold=distance_threshold)
+
+    def _make_observation_space(self) -> spaces.Space:
+        goal = spaces.Box(-BLOWUP_LIMIT, BLOWUP_LIMIT, (2,), np.float64)
+        return spaces.Dict(
+            {
+                "observation": spaces.Box(
+                    -BLOWUP_LIMIT, BLOWUP_LIMIT, (self._obs_dim(),), np.float64
+                ),
+                "achieved_goal": goal,
+                "desired_goal": goal,
+            }
+        )
+
+    def _reset_goal(self) -> None:
+        start = self.task.start[self._target_index, :2]
+        while True:  # rejection sampling: the goal must not start out reached
+            goal = np.array([self.np_random.uniform(lo, hi) for lo, hi in GOAL_REGION])
+            if np.linalg.norm(goal - start) > self.distance_threshold:
+                break
+        self.goal = goal
+
+    def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray | float:
+        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
+        if self.reward_type == "sparse":
+            return -(d > self.distance_threshold).astype(np.float64)
+        return -d
+
+    def _evaluate(
+        self,
+        positions: list[tuple[float, float, float]],
+        block_flat: list[float],
+    ) -> tuple[Any, float, dict[str, Any]]:
+        flat, _, info = super()._evaluate(positions, block_flat)
+        achieved = np.array(positions[self._target_index][:2])
+        obs = {"observation": flat, "achieved_goal": achieved, "desired_goal": self.goal.copy()}
+        d = float(np.linalg.norm(achieved - self.goal))
+        info["d_goal"] = d
+        info["is_success"] = float(d <= self.distance_threshold)
+        reward = float(self.compute_reward(achieved, self.goal, info))
+        return obs, reward, info
+
+    def _terminated(self, info: dict[str, Any]) -> bool:
+        return False

@@ -1,0 +1,137 @@
+"""The Jenga scene of seed 002: three upright blocks in a row on a table.
+
+:class:`JengaTask` owns the bodies of the scene, their seeded start poses and the per-step reads;
+the variants (which block is the target, touch it or place it on a goal) are constructor
+arguments of :class:`~ddpg_envs.bullet.jenga.JengaEnv` and its goal-conditioned subclass, not
+copies of a class.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+
+from ddpg_envs.bullet.sim import BulletSim
+
+BLOCK_URDF = "jenga/jenga.urdf"
+TABLE_URDF = "table/table.urdf"
+PLANE_URDF = "plane.urdf"
+BLOCK_SIZE = (0.15, 0.05, 0.03)  # m, the collision box of jenga.urdf (its local x, y, z)
+BLOCK_MASS = 0.05  # kg, jenga.urdf
+TABLE_TOP = 0.625  # m: table.urdf's top box is centred at z = 0.6 and 0.05 thick
+# Standing upright: the block's long (local x) axis vertical, its 0.05 m face towards the arm.
+UPRIGHT = p.getQuaternionFromEuler((0.0, math.pi / 2, 0.0))
+BLOCK_REST_Z = TABLE_TOP + BLOCK_SIZE[0] / 2
+# Seen from the arm (looking along +x), "left" is +y.
+TARGETS = ("left", "middle", "right")
+TARGET_SIDE = {"left": 1.0, "middle": 0.0, "right": -1.0}
+# A block whose centre is this far below the table top has left the table.
+OFF_TABLE_DROP = 0.05  # m
+OFF_TABLE_Z = TABLE_TOP - OFF_TABLE_DROP
+
+
+class JengaTask:
+    """The plane, the table and the three blocks, their start poses and their state.
+
+    Args:
+        sim: the world to build into (the plane, the table and the three blocks, loaded once).
+        row_center: world (x, y) of the middle block's start position, m.
+        block_spacing: y distance between neighbouring block centres, m.
+        block_noise: half-width of the uniform noise added per episode to each block's start x
+            and y, m.
+        visuals: ``"full"``, ``"coarse"`` or ``"none"`` visual meshes, see
+            :func:`~ddpg_envs.bullet.sim.urdf_variant`.
+    """
+
+    def __init__(
+        self,
+        sim: BulletSim,
+        row_center: tuple[float, float],
+        block_spacing: float,
+        block_noise: float,
+        visuals: str = "full",
+    ) -> None:
+        if not block_spacing > BLOCK_SIZE[1]:
+            raise ValueError(
+                f"JengaTask: block_spacing must exceed the block width {BLOCK_SIZE[1]} m so the "
+                f"blocks do not overlap, got {block_spacing}"
+            )
+        if block_noise < 0 or 2 * block_noise >= block_spacing - BLOCK_SIZE[1]:
+            raise ValueError(
+                f"JengaTask: block_noise must be >= 0 and small enough that blocks cannot overlap "
+                f"(< {(block_spacing - BLOCK_SIZE[1]) / 2:.3f} m), got {block_noise}"
+            )
+        self.sim = sim
+        self.block_noise = float(block_noise)
+        c = sim.client
+        self.plane = sim.load_urdf(PLANE_URDF, visuals=visuals)
+        self.table = sim.load_urdf(TABLE_URDF, visuals=visuals, useFixedBase=True)
+        self.nominal = np.array(
+            [
+                [row_center[0], row_center[1] + TARGET_SIDE[name] * block_spacing, BLOCK_REST_Z]
+                for name in TARGETS
+            ]
+        )
+        # No URDF_USE_INERTIA_FROM_FILE flag: Bullet then computes the inertia from the collision
+        # box and the mass (jenga.urdf's own inertia, 1 kg m^2, is a placeholder ~1e4 too big).
+        self.blocks = tuple(
+            sim.load_urdf(
+                BLOCK_URDF, visuals=visuals, basePosition=pos.tolist(), baseOrientation=UPRIGHT
+            )
+            for pos in self.nominal
+        )
+        self.start = self.nominal.copy()
+        self._client = c
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Puts the blocks upright at rest at their nominal positions plus seeded noise."""
+        start = self.nominal.copy()
+        if self.block_noise > 0:
+            start[:, :2] += rng.uniform(-self.block_noise, self.block_noise, size=(3, 2))
+        self.start = start
+        for body, pos in zip(self.blocks, start, strict=True):
+            p.resetBasePositionAndOrientation(
+                body, pos.tolist(), UPRIGHT, physicsClientId=self._client
+            )
+            p.resetBaseVelocity(
+                body, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), physicsClientId=self._client
+            )
+
+    def read(self) -> tuple[list[tuple[float, float, float]], list[float]]:
+        """The blocks' positions, and their flat observation (position, linear and angular
+        velocity per block, 27 floats).
+
+        Plain Python sequences, not numpy: this runs every step, and numpy's per-call overhead on
+        3-vectors would cost more than the Bullet queries themselves.
+        """
+        c = self._client
+        positions = []
+        flat: list[float] = []
+        for body in self.blocks:
+            pos, _ = p.getBasePositionAndOrientation(body, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(body, physicsClientId=c)
+            positions.append(pos)
+            flat += pos
+            flat += lin
+            flat += ang
+        return positions, flat
+
+    def displacements(self, positions: list[tuple[float, float, float]]) -> list[float]:
+        """Per block, the distance of its centre from its start position, m."""
+        return [math.dist(pos, start) for pos, start in zip(positions, self._start, strict=True)]
+
+    @property
+    def start(self) -> np.ndarray:
+        """(3, 3) start positions of this episode's blocks."""
+        return np.array(self._start)
+
+    @start.setter
+    def start(self, value: np.ndarray) -> None:
+        self._start = [tuple(float(x) for x in row) for row in np.asarray(value)]
+
+    @staticmethod
+    def off_table(positions: list[tuple[float, float, float]]) -> list[int]:
+        """Indices of the blocks that have left the table (fallen below its top)."""
+        return [i for i, pos in enumerate(positions) if pos[2] < OFF_TABLE_Z]
