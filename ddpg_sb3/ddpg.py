@@ -1,0 +1,326 @@
+"""``PaperDDPG``: SB3's DDPG with the recipe of Lillicrap et al. (ICLR 2016).
+
+What it changes in SB3's ``DDPG`` (the project SPEC's section 6 lists the traps):
+
+- separate actor and critic learning rates (each a float or a schedule), applied on every
+  ``train()`` call (SB3 resets both optimizers to one schedule);
+- L2 weight decay on the critic only (done by ``PaperPolicy``'s optimizers);
+- the paper's OU noise (theta 0.15, sigma 0.2, dt 1) by default, one process per env; SB3 resets
+  the ended env's process at each episode end and all of them at the start of ``learn``;
+- batch norm handled in the update: train mode only inside ``train()``, eval mode when acting
+  and after ``learn()``; each online network's running statistics are updated once per gradient
+  step (the actor loss runs the critic with batch statistics but without updating them); the
+  targets' statistics are copied from the online networks after every soft update;
+- ``target_network=False``: the paper's ``cntrl`` ablation (replay and batch norm, no target
+  network): the TD target uses the online networks (in eval mode, without gradients);
+- pixel observations default to ``PixelReplayBuffer`` (each frame stored once), batch 16 and a
+  400k buffer (14.8 GB for 9x64x64 frames) instead of the paper's 1e6, which does not fit 24 GB;
+- faster updates: fused Adam, one ``torch._foreach_lerp_`` for the soft update of all target
+  parameters, no critic weight gradients in the actor loss, losses read back once per call, and
+  denormal floats flushed to zero (``flush_denormal``): the critic's weight decay drives the
+  weights of dead ReLU units towards zero, into the denormal range, where x86 arithmetic on
+  them is several times slower (measured: Pendulum updates fell from ~220 to ~80 per second
+  after ~1700 steps without it).
+
+Target batch-norm statistics: running statistics are estimates of the distribution of a
+layer's input, not learned weights, so the targets use the online ones (copied, as SB3 does,
+GH #996) rather than a lagging average that no network has produced.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any, ClassVar, TypeVar
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.preprocessing import is_image_space
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.utils import FloatSchedule, LinearSchedule, update_learning_rate
+from stable_baselines3.ddpg.ddpg import DDPG
+from torch.nn import functional as F
+
+from ddpg_sb3 import paper
+from ddpg_sb3.buffers import PixelReplayBuffer
+from ddpg_sb3.noise import ou_dt, paper_action_noise
+from ddpg_sb3.policies import PaperCnnPolicy, PaperMlpPolicy, PaperPolicy
+
+SelfPaperDDPG = TypeVar("SelfPaperDDPG", bound="PaperDDPG")
+
+PAPER_NOISE = "paper"
+"""``action_noise`` default: the paper's OU process, built once the action space is known."""
+
+
+def as_schedule(value: float | str | Schedule) -> Schedule:
+    """A learning-rate schedule from a float, a callable of the progress remaining, or an
+    rl-zoo style ``"lin_<initial>"`` string (linear decay to 0)."""
+    if isinstance(value, str):
+        kind, _, initial = value.partition("_")
+        if kind != "lin" or not initial:
+            raise ValueError(f"learning-rate string must look like 'lin_1e-4', got {value!r}")
+        return FloatSchedule(LinearSchedule(float(initial), 0.0, 1.0))
+    if not callable(value) and value <= 0:
+        raise ValueError(f"learning rate must be > 0, got {value}")
+    return FloatSchedule(value)
+
+
+class PaperDDPG(DDPG):
+    """DDPG with the paper's recipe (Lillicrap et al., "Continuous control with deep RL").
+
+    :param policy: ``"PaperMlpPolicy"``, ``"PaperCnnPolicy"`` or a ``PaperPolicy`` subclass
+    :param env: environment or its registered id
+    :param actor_learning_rate: actor Adam learning rate or schedule (the paper: 1e-4)
+    :param critic_learning_rate: critic Adam learning rate or schedule (the paper: 1e-3)
+    :param buffer_size: replay capacity (default: the paper's 1e6; pixels 400k, to fit 24 GB)
+    :param learning_starts: uniform-random steps before learning (SB3's warm-up; not in the paper)
+    :param batch_size: minibatch size (default: the paper's 64; pixels 16)
+    :param tau: soft target update coefficient (the paper: 0.001)
+    :param gamma: discount (the paper: 0.99)
+    :param train_freq: update every ``train_freq`` steps (the paper: every step)
+    :param gradient_steps: gradient steps per update (the paper: 1)
+    :param action_noise: ``"paper"`` (default) for the paper's OU noise, None for none, or any
+        SB3 ``ActionNoise``
+    :param replay_buffer_class: default ``ReplayBuffer``, or ``PixelReplayBuffer`` for images
+    :param replay_buffer_kwargs: keyword arguments of the replay buffer
+    :param optimize_memory_usage: SB3's memory-optimized buffer (loses truncations; prefer the
+        pixel buffer)
+    :param target_network: False for the paper's ``cntrl`` ablation (no target networks)
+    :param flush_denormal: flush denormal floats (< 1.2e-38) to zero during updates, for speed.
+        ``torch.set_flush_denormal`` is process-wide and torch offers no way to read it back, so
+        it stays on after the first update; False leaves torch's default alone.
+    :param tensorboard_log: tensorboard log directory
+    :param policy_kwargs: keyword arguments of the policy, e.g. ``dict(batch_norm=False)``
+    :param verbose: verbosity
+    :param seed: random seed
+    :param device: torch device
+    :param learning_rate: not accepted: use ``actor_learning_rate`` and ``critic_learning_rate``
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "PaperMlpPolicy": PaperMlpPolicy,
+        "PaperCnnPolicy": PaperCnnPolicy,
+    }
+    policy: PaperPolicy
+
+    def __init__(
+        self,
+        policy: str | type[PaperPolicy],
+        env: GymEnv | str | None,
+        actor_learning_rate: float | str | Schedule = paper.ACTOR_LEARNING_RATE,
+        critic_learning_rate: float | str | Schedule = paper.CRITIC_LEARNING_RATE,
+        buffer_size: int | None = None,
+        learning_starts: int = 100,
+        batch_size: int | None = None,
+        tau: float = paper.TAU,
+        gamma: float = paper.GAMMA,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        action_noise: ActionNoise | str | None = PAPER_NOISE,
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        optimize_memory_usage: bool = False,
+        target_network: bool = True,
+        flush_denormal: bool = True,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "auto",
+        _init_setup_model: bool = True,
+        learning_rate: Any = None,
+    ) -> None:
+        if learning_rate is not None:
+            raise TypeError(
+                "PaperDDPG has separate learning rates: pass actor_learning_rate and "
+                "critic_learning_rate instead of learning_rate"
+            )
+        if isinstance(action_noise, str) and action_noise != PAPER_NOISE:
+            raise ValueError(
+                f"action_noise must be an ActionNoise, None or 'paper', got {action_noise!r}"
+            )
+        if not 0.0 < tau <= 1.0:
+            raise ValueError(f"tau must be in (0, 1], got {tau}")
+        super().__init__(
+            policy=policy,
+            env=env,  # type: ignore[arg-type]
+            # SB3 needs one rate; the critic's stands for it in logs and in the policy's build.
+            learning_rate=1.0,  # replaced by _setup_lr_schedule
+            buffer_size=paper.BUFFER_SIZE if buffer_size is None else buffer_size,
+            learning_starts=learning_starts,
+            batch_size=paper.BATCH_SIZE if batch_size is None else batch_size,
+            tau=tau,
+            gamma=gamma,
+            train_freq=train_freq,
+            gradient_steps=gradient_steps,
+            action_noise=action_noise,  # type: ignore[arg-type]
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            optimize_memory_usage=optimize_memory_usage,
+            tensorboard_log=tensorboard_log,
+            policy_kwargs=policy_kwargs,
+            verbose=verbose,
+            seed=seed,
+            device=device,
+            _init_setup_model=False,
+        )
+        self.actor_learning_rate = actor_learning_rate
+        self.critic_learning_rate = critic_learning_rate
+        self.learning_rate = critic_learning_rate
+        self.target_network = target_network
+        self.flush_denormal = flush_denormal
+        # Pixel defaults (on load without an env the saved values replace these).
+        observation_space = getattr(self, "observation_space", None)
+        if observation_space is not None and is_image_space(
+            observation_space, check_channels=False
+        ):
+            if buffer_size is None:
+                self.buffer_size = paper.PIXEL_BUFFER_SIZE
+            if batch_size is None:
+                self.batch_size = paper.PIXEL_BATCH_SIZE
+            if replay_buffer_class is None and not optimize_memory_usage:
+                self.replay_buffer_class = PixelReplayBuffer
+        if _init_setup_model:
+            self._setup_model()
+
+    def _setup_lr_schedule(self) -> None:
+        self.actor_lr_schedule = as_schedule(self.actor_learning_rate)
+        self.critic_lr_schedule = as_schedule(self.critic_learning_rate)
+        self.lr_schedule = self.critic_lr_schedule
+
+    def _setup_model(self) -> None:
+        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, PaperPolicy)):
+            raise TypeError(
+                "PaperDDPG needs a PaperPolicy (PaperMlpPolicy, PaperCnnPolicy), "
+                f"got {self.policy_class}"
+            )
+        if self.policy_kwargs.get("batch_norm", True) and self.batch_size < 2:
+            raise ValueError(f"batch norm needs batch_size >= 2, got {self.batch_size}")
+        if self.action_noise == PAPER_NOISE:
+            assert isinstance(self.action_space, spaces.Box)
+            self.action_noise = paper_action_noise(int(self.action_space.shape[0]), self.n_envs)
+        dt = ou_dt(self.action_noise)
+        if dt is not None and dt != paper.OU_DT:
+            warnings.warn(
+                f"OrnsteinUhlenbeckActionNoise has dt={dt}; the paper's process is discrete "
+                "(dt=1). "
+                "SB3 and rl_zoo3 default to dt=0.01, a much smaller and slower noise: use "
+                "ddpg_sb3.paper_action_noise or action_noise='paper'",
+                stacklevel=2,
+            )
+        super()._setup_model()
+        # The policy built both optimizers with the critic's rate: give each its own.
+        progress = self._current_progress_remaining
+        update_learning_rate(self.actor.optimizer, self.actor_lr_schedule(progress))
+        update_learning_rate(self.critic.optimizer, self.critic_lr_schedule(progress))
+
+        # Flat tensor lists for the fused soft update and the statistics copy.
+        self._online_params = [*self.actor.parameters(), *self.critic.parameters()]
+        self._target_params = [*self.actor_target.parameters(), *self.critic_target.parameters()]
+        self._online_stats = [*self.actor.buffers(), *self.critic.buffers()]
+        self._target_stats = [*self.actor_target.buffers(), *self.critic_target.buffers()]
+        self._actor_params = list(self.actor.parameters())
+
+    def _excluded_save_params(self) -> list[str]:
+        return [
+            *super()._excluded_save_params(),
+            "_online_params",
+            "_target_params",
+            "_online_stats",
+            "_target_stats",
+            "_actor_params",
+            "actor_batch_norm_stats",
+            "critic_batch_norm_stats",
+            "actor_batch_norm_stats_target",
+            "critic_batch_norm_stats_target",
+        ]
+
+    def _update_learning_rate(self, optimizers: Any = None) -> None:
+        """Set each optimizer from its own schedule (SB3's version sets both from one)."""
+        progress = self._current_progress_remaining
+        actor_lr = self.actor_lr_schedule(progress)
+        critic_lr = self.critic_lr_schedule(progress)
+        update_learning_rate(self.actor.optimizer, actor_lr)
+        update_learning_rate(self.critic.optimizer, critic_lr)
+        self.logger.record("train/actor_learning_rate", actor_lr)
+        self.logger.record("train/critic_learning_rate", critic_lr)
+
+    def train(self, gradient_steps: int, batch_size: int = paper.BATCH_SIZE) -> None:
+        actor, critic = self.actor, self.critic
+        actor_target, critic_target = (
+            (self.actor_target, self.critic_target) if self.target_network else (actor, critic)
+        )
+        self._update_learning_rate()
+        if self.flush_denormal:
+            th.set_flush_denormal(True)
+        # Train mode (batch statistics) only for the online networks' forward passes below.
+        self.policy.set_training_mode(True)
+        critic_losses, actor_losses = [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            discounts = data.discounts if data.discounts is not None else self.gamma
+
+            with th.no_grad():
+                if not self.target_network:
+                    # cntrl: the online networks give the target, with their running statistics.
+                    self.policy.set_training_mode(False)
+                next_q = critic_target.q1_forward(
+                    data.next_observations, actor_target(data.next_observations)
+                )
+                if not self.target_network:
+                    self.policy.set_training_mode(True)
+                target_q = data.rewards + (1 - data.dones) * discounts * next_q
+
+            # Critic step: the only pass that updates the critic's running statistics.
+            critic_loss = F.mse_loss(critic.q1_forward(data.observations, data.actions), target_q)
+            critic.optimizer.zero_grad(set_to_none=True)
+            critic_loss.backward()
+            critic.optimizer.step()
+
+            # Actor step: the only pass that updates the actor's statistics; the critic normalizes
+            # with this minibatch's statistics, as in its own step, without updating them.
+            with critic.frozen_batch_norm_stats():
+                actor_loss = -critic.q1_forward(data.observations, actor(data.observations)).mean()
+            actor.optimizer.zero_grad(set_to_none=True)
+            # Gradients for the actor only: the critic's weight gradients would be discarded.
+            actor_loss.backward(inputs=self._actor_params)
+            actor.optimizer.step()
+
+            if self.target_network:
+                with th.no_grad():
+                    th._foreach_lerp_(self._target_params, self._online_params, self.tau)
+                    if self._online_stats:
+                        th._foreach_copy_(self._target_stats, self._online_stats)
+            critic_losses.append(critic_loss.detach())
+            actor_losses.append(actor_loss.detach())
+        # Back to eval mode: acting, predict and anything after learn() see running statistics.
+        self.policy.set_training_mode(False)
+
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        if critic_losses:
+            self.logger.record("train/critic_loss", th.stack(critic_losses).mean().item())
+            self.logger.record("train/actor_loss", th.stack(actor_losses).mean().item())
+
+    def learn(
+        self: SelfPaperDDPG,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str = "PaperDDPG",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfPaperDDPG:
+        try:
+            return super().learn(
+                total_timesteps=total_timesteps,
+                callback=callback,
+                log_interval=log_interval,
+                tb_log_name=tb_log_name,
+                reset_num_timesteps=reset_num_timesteps,
+                progress_bar=progress_bar,
+            )
+        finally:
+            self.policy.set_training_mode(False)

@@ -1,0 +1,50 @@
+"""The constants of Lillicrap et al., "Continuous control with deep reinforcement learning"
+(ICLR 2016), section 7 ("Experiment details"), named once.
+
+Values that the paper does not state are marked "ours" and say why they were chosen.
+"""
+
+from __future__ import annotations
+
+# Optimizer: Adam with separate learning rates for the actor and the critic.
+ACTOR_LEARNING_RATE = 1e-4
+CRITIC_LEARNING_RATE = 1e-3
+# L2 weight decay on the critic only (coupled L2, i.e. Adam's ``weight_decay``).
+CRITIC_WEIGHT_DECAY = 1e-2
+
+GAMMA = 0.99
+TAU = 1e-3
+
+# Replay buffer and minibatch sizes.
+BUFFER_SIZE = 1_000_000
+BATCH_SIZE = 64
+PIXEL_BATCH_SIZE = 16
+# Ours: the paper's 1e6 pixel transitions of 9x64x64 uint8 are 36.9 GB even with each
+# observation stored once; 400k transitions are 14.8 GB in ``PixelReplayBuffer``, which leaves
+# room for the rest of a 24 GB machine (renderer, torch, the OS).
+PIXEL_BUFFER_SIZE = 400_000
+
+# Low-dimensional networks: two hidden layers; the action enters the critic at the 2nd one.
+HIDDEN_SIZES = (400, 300)
+CRITIC_ACTION_LAYER = 1  # number of critic hidden layers that see the state only
+
+# Pixel networks: 3 conv layers of 32 filters, no pooling, then 2 fully connected layers of 200.
+# The actions enter the critic at the first fully connected layer ("not included until the
+# fully-connected layers").
+PIXEL_CONV_FILTERS = 32
+# Ours: the paper gives neither kernel sizes nor strides. Stride 2 keeps a 64x64 input at a
+# 7x7x32 feature map (1568 features) so the first dense layer stays small on a CPU.
+PIXEL_CONV_KERNEL_SIZES = (3, 3, 3)
+PIXEL_CONV_STRIDES = (2, 2, 2)
+PIXEL_HIDDEN_SIZES = (200, 200)
+PIXEL_CRITIC_ACTION_LAYER = 0
+
+# Initialization: final layers of actor and critic U[-3e-3, 3e-3] (pixels: U[-3e-4, 3e-4]);
+# every other layer U[-1/sqrt(f), 1/sqrt(f)] with f the layer's fan-in.
+FINAL_LAYER_INIT = 3e-3
+PIXEL_FINAL_LAYER_INIT = 3e-4
+
+# Exploration: Ornstein-Uhlenbeck process in discrete time (dt = 1), on actions in [-1, 1].
+OU_THETA = 0.15
+OU_SIGMA = 0.2
+OU_DT = 1.0

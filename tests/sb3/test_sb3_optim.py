@@ -1,0 +1,83 @@
+"""Separate learning rates that survive train(), and weight decay on the critic only."""
+
+from __future__ import annotations
+
+import pytest
+import torch as th
+from sb3_helpers import make_pendulum
+
+from ddpg_sb3 import paper
+
+
+def _lrs(optimizer: th.optim.Optimizer) -> set[float]:
+    return {group["lr"] for group in optimizer.param_groups}
+
+
+def test_paper_learning_rates_after_learn():
+    model = make_pendulum(learning_starts=50)
+    model.learn(150)
+    assert model._n_updates > 0
+    assert _lrs(model.actor.optimizer) == {paper.ACTOR_LEARNING_RATE}
+    assert _lrs(model.critic.optimizer) == {paper.CRITIC_LEARNING_RATE}
+
+
+def test_learning_rate_schedules_are_applied_per_network():
+    model = make_pendulum(
+        learning_starts=50,
+        actor_learning_rate=lambda progress: 2e-4 * progress,
+        critic_learning_rate="lin_3e-3",
+    )
+    model.learn(100)
+    model._current_progress_remaining = 0.25
+    model.train(gradient_steps=1, batch_size=16)
+    assert [g["lr"] for g in model.actor.optimizer.param_groups] == [pytest.approx(0.5e-4)]
+    assert [g["lr"] for g in model.critic.optimizer.param_groups] == [pytest.approx(0.75e-3)]
+
+
+def test_weight_decay_on_critic_parameters_only():
+    model = make_pendulum()
+    actor_opt, critic_opt = model.actor.optimizer, model.critic.optimizer
+    assert {g["weight_decay"] for g in actor_opt.param_groups} == {0}
+    assert {g["weight_decay"] for g in critic_opt.param_groups} == {paper.CRITIC_WEIGHT_DECAY}
+    actor_ids = {id(p) for g in actor_opt.param_groups for p in g["params"]}
+    critic_ids = {id(p) for g in critic_opt.param_groups for p in g["params"]}
+    assert actor_ids == {id(p) for p in model.actor.parameters()}
+    assert critic_ids == {id(p) for p in model.critic.parameters()}
+
+    # Behaviour: with zero loss gradients only the critic's coupled L2 moves its parameters.
+    actor_before = [p.detach().clone() for p in model.actor.parameters()]
+    critic_before = {n: p.detach().clone() for n, p in model.critic.named_parameters()}
+    for p in [*model.actor.parameters(), *model.critic.parameters()]:
+        p.grad = th.zeros_like(p)
+    actor_opt.step()
+    critic_opt.step()
+    for before, p in zip(actor_before, model.actor.parameters(), strict=True):
+        assert th.equal(before, p)
+    for name, p in model.critic.named_parameters():
+        if critic_before[name].any():  # zero-initialized BN shifts have nothing to decay
+            assert not th.equal(critic_before[name], p), name
+    # Coupled L2 pulls towards zero: the first layer's weights shrink.
+    first = model.critic.state_net[0].weight
+    assert first.abs().sum() < critic_before["state_net.0.weight"].abs().sum()
+
+
+def test_fused_adam_by_default_and_configurable_decay():
+    model = make_pendulum(policy_kwargs=dict(critic_weight_decay=0.0))
+    assert all(g["fused"] for g in model.critic.optimizer.param_groups)
+    assert {g["weight_decay"] for g in model.critic.optimizer.param_groups} == {0.0}
+
+
+def _denormal_survives() -> bool:
+    return (th.tensor([1e-39]) * 1.0).item() != 0.0
+
+
+def test_denormals_flushed_during_updates_unless_disabled():
+    try:
+        th.set_flush_denormal(False)
+        assert _denormal_survives()
+        make_pendulum(learning_starts=50, flush_denormal=False).learn(60)
+        assert _denormal_survives()
+        make_pendulum(learning_starts=50).learn(60)
+        assert not _denormal_survives()
+    finally:
+        th.set_flush_denormal(False)  # torch's default
