@@ -1,11 +1,14 @@
-# The README's two commands: `make demo` (set up, then the main job) and `make test`.
+# The README's two commands: `make main-job` (set up, then train) and `make test`.
 VENV ?= .venv
 PY := $(VENV)/bin/python
 
-.PHONY: setup demo test lint format bench
+.PHONY: setup main-job demo test lint format bench
 
 setup:
 	bash scripts/setup.sh
+
+main-job: setup
+	$(PY) -m ddpg_sb3.zoo main-job
 
 demo: setup
 	$(PY) examples/scripted_swingup.py
@@ -23,3 +26,6 @@ test: setup lint
 
 bench: setup
 	$(PY) benchmarks/env_throughput.py
+	$(PY) benchmarks/jenga_throughput.py
+	$(PY) benchmarks/pixel_throughput.py
+	$(PY) benchmarks/train_throughput.py

@@ -1,0 +1,238 @@
+"""Writes the entries of ``zoo_configs/*.yml`` for every registered ``ddpg_envs`` id.
+
+One recipe per algorithm (a function of the task's observation kind: low-dimensional, pixels,
+or a goal-conditioned ``Dict``), so a new id needs no hand-written YAML::
+
+    python -m ddpg_sb3.zoo generate-configs           # append entries for ids not in a file yet
+    python -m ddpg_sb3.zoo generate-configs --force   # rewrite every file from the recipes
+
+Appending keeps hand edits of existing entries (and the files' comments); ``--force`` discards
+them. The files stay plain rl_zoo3 YAML: mappings and scalars only, nothing to ``eval``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import yaml
+from gymnasium import spaces
+
+from ddpg_sb3 import paper
+from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE
+
+NAMESPACE_PREFIX = "ddpg_envs/"
+CONFIG_DIR = Path(__file__).resolve().parents[2] / "zoo_configs"
+
+# Training budgets in environment steps (ours; the paper trains for at most 2.5M steps).
+BUDGETS = {"Cartpole": 300_000, "Reacher": 1_000_000, "FixedReacher": 500_000}
+DEFAULT_BUDGET = 1_000_000
+# Stock SB3 replay buffers keep two copies of every 9x64x64 uint8 frame: 1e6 of them would be
+# 74 GB. 100k transitions are 7.4 GB.
+STOCK_PIXEL_BUFFER = 100_000
+# rl_zoo3's MuJoCo recipes (hyperparams/td3.yml, sac.yml) start with random actions.
+STOCK_LEARNING_STARTS = 10_000
+
+
+@dataclasses.dataclass(frozen=True)
+class Task:
+    """What a recipe needs to know about an id."""
+
+    env_id: str
+    kind: str  # "state", "pixels" or "goal" (a Dict observation with a goal, for HER)
+
+    @property
+    def budget(self) -> int:
+        name = self.env_id.removeprefix(NAMESPACE_PREFIX)
+        for prefix in sorted(BUDGETS, key=len, reverse=True):
+            if name.startswith(prefix):
+                return BUDGETS[prefix]
+        return DEFAULT_BUDGET
+
+
+def observation_kind(space: spaces.Space) -> str:
+    """``"pixels"`` for image boxes, ``"goal"`` for goal-conditioned dicts, else ``"state"``."""
+    if isinstance(space, spaces.Dict):
+        return "goal" if {"observation", "desired_goal", "achieved_goal"} <= set(space) else "dict"
+    if isinstance(space, spaces.Box) and len(space.shape) == 3:
+        return "pixels"
+    return "state"
+
+
+def registered_ids() -> list[str]:
+    """Every registered ``ddpg_envs`` id, in registration order."""
+    import ddpg_envs  # noqa: F401
+
+    return [k for k in gym.registry if k.startswith(NAMESPACE_PREFIX)]
+
+
+def task_of(env_id: str) -> Task:
+    """The task of ``env_id`` (made once to read its observation space)."""
+    env = gym.make(env_id)
+    try:
+        return Task(env_id, observation_kind(env.observation_space))
+    finally:
+        env.close()
+
+
+def ddpg_paper(task: Task) -> dict[str, Any]:
+    """The paper's recipe (SPEC section 2), every value spelled out."""
+    pixels = task.kind == "pixels"
+    entry: dict[str, Any] = {
+        "n_timesteps": task.budget,
+        "policy": "PaperCnnPolicy" if pixels else "PaperMlpPolicy",
+        "actor_learning_rate": paper.ACTOR_LEARNING_RATE,
+        "critic_learning_rate": paper.CRITIC_LEARNING_RATE,
+        "gamma": paper.GAMMA,
+        "tau": paper.TAU,
+        "batch_size": paper.PIXEL_BATCH_SIZE if pixels else paper.BATCH_SIZE,
+        "buffer_size": paper.PIXEL_BUFFER_SIZE if pixels else paper.BUFFER_SIZE,
+        "learning_starts": 100,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        "action_noise": {
+            "type": OU_NOISE,
+            "sigma": paper.OU_SIGMA,
+            "theta": paper.OU_THETA,
+            "dt": paper.OU_DT,
+        },
+        "policy_kwargs": {
+            "net_arch": list(paper.PIXEL_HIDDEN_SIZES if pixels else paper.HIDDEN_SIZES),
+            "batch_norm": True,
+            "critic_weight_decay": paper.CRITIC_WEIGHT_DECAY,
+        },
+    }
+    if task.kind in ("goal", "dict"):
+        # The paper's networks take one state vector: observation and goals side by side.
+        entry["env_wrapper"] = "gymnasium.wrappers.FlattenObservation"
+    return entry
+
+
+def _off_policy(task: Task, policy_kwargs: dict[str, Any] | None, noise: bool) -> dict[str, Any]:
+    entry: dict[str, Any] = {"n_timesteps": task.budget, "policy": "MlpPolicy"}
+    entry["learning_starts"] = STOCK_LEARNING_STARTS
+    if noise:
+        # Not noise_type: ornstein-uhlenbeck: rl_zoo3 builds it with dt=0.01 (SPEC section 6).
+        entry.update(noise_type="normal", noise_std=0.1)
+    if task.kind == "pixels":
+        entry.update(policy="CnnPolicy", buffer_size=STOCK_PIXEL_BUFFER)
+    elif task.kind in ("goal", "dict"):
+        entry["policy"] = "MultiInputPolicy"
+        if task.kind == "goal":
+            entry["replay_buffer_class"] = "HerReplayBuffer"
+            entry["replay_buffer_kwargs"] = {
+                "goal_selection_strategy": "future",
+                "n_sampled_goal": 4,
+            }
+    if policy_kwargs:
+        entry["policy_kwargs"] = policy_kwargs
+    return entry
+
+
+def td3(task: Task) -> dict[str, Any]:
+    """rl_zoo3's TD3 recipe for MuJoCo tasks (the TD3 paper's 400-300 networks)."""
+    return _off_policy(task, {"net_arch": [400, 300]}, noise=True)
+
+
+def ddpg(task: Task) -> dict[str, Any]:
+    """SB3's DDPG as rl_zoo3 runs it: Gaussian noise, no batch norm, one learning rate."""
+    return _off_policy(task, {"net_arch": [400, 300]}, noise=True)
+
+
+def sac(task: Task) -> dict[str, Any]:
+    """rl_zoo3's SAC recipe for MuJoCo tasks (SB3 defaults, random warm-up)."""
+    return _off_policy(task, None, noise=False)
+
+
+def ppo(task: Task) -> dict[str, Any]:
+    """SB3's PPO defaults for continuous control, observations and rewards normalized."""
+    entry: dict[str, Any] = {
+        "n_timesteps": task.budget,
+        "policy": "MlpPolicy",
+        "n_envs": 1,
+        "normalize": True,
+        "n_steps": 2048,
+        "batch_size": 64,
+        "n_epochs": 10,
+        "gamma": 0.99,
+        "gae_lambda": 0.95,
+        "learning_rate": 3.0e-4,
+        "clip_range": 0.2,
+        "ent_coef": 0.0,
+    }
+    if task.kind == "pixels":
+        # Images are scaled by the policy; only rewards are normalized.
+        entry.update(policy="CnnPolicy", normalize={"norm_obs": False, "norm_reward": True})
+    elif task.kind in ("goal", "dict"):
+        entry["policy"] = "MultiInputPolicy"
+    return entry
+
+
+RECIPES: dict[str, Callable[[Task], dict[str, Any]]] = {
+    ALGO_NAME: ddpg_paper,
+    "ddpg": ddpg,
+    "td3": td3,
+    "sac": sac,
+    "ppo": ppo,
+}
+
+HEADERS = {
+    ALGO_NAME: "PaperDDPG (ddpg_sb3) with the paper's recipe: run with python -m ddpg_sb3.zoo "
+    "train --algo ddpg_paper.\n# action_noise is a mapping converted by ddpg_sb3.zoo "
+    "(dt=1, the paper's discrete OU process).",
+    "ddpg": "Stock SB3 DDPG. Plain rl_zoo3 reads this file too (--gym-packages ddpg_envs).",
+    "td3": "Stock SB3 TD3. Plain rl_zoo3 reads this file too (--gym-packages ddpg_envs).",
+    "sac": "Stock SB3 SAC. Plain rl_zoo3 reads this file too (--gym-packages ddpg_envs).",
+    "ppo": "Stock SB3 PPO. Plain rl_zoo3 reads this file too (--gym-packages ddpg_envs).",
+}
+
+
+def entry_text(env_id: str, entry: dict[str, Any]) -> str:
+    """One entry as YAML (flow style for short lists and mappings of scalars)."""
+    return yaml.safe_dump({env_id: entry}, sort_keys=False, default_flow_style=None, width=100)
+
+
+def write_configs(
+    algos: Sequence[str], env_ids: Sequence[str], config_dir: Path, force: bool = False
+) -> dict[Path, list[str]]:
+    """Writes (``force``) or appends the entries of ``env_ids`` missing from each file; returns
+    the ids written per file."""
+    config_dir.mkdir(parents=True, exist_ok=True)
+    tasks = {env_id: task_of(env_id) for env_id in env_ids}
+    written: dict[Path, list[str]] = {}
+    for algo in algos:
+        path = config_dir / f"{algo}.yml"
+        existing = {} if force or not path.is_file() else yaml.safe_load(path.read_text()) or {}
+        missing = [env_id for env_id in env_ids if env_id not in existing]
+        if not missing and not force:
+            continue
+        text = "" if force or not path.is_file() else path.read_text()
+        if not text:
+            text = (
+                f"# {HEADERS[algo]}\n"
+                "# Generated by `python -m ddpg_sb3.zoo generate-configs` (recipes in "
+                "ddpg_sb3/zoo/configs.py); edit freely:\n"
+                "# regenerating only appends ids that are missing.\n"
+            )
+        for env_id in missing:
+            text += "\n" + entry_text(env_id, RECIPES[algo](tasks[env_id]))
+        path.write_text(text)
+        written[path] = missing
+    return written
+
+
+def main(argv: Sequence[str]) -> None:
+    parser = argparse.ArgumentParser(prog="python -m ddpg_sb3.zoo generate-configs")
+    parser.add_argument("--config-dir", type=Path, default=CONFIG_DIR)
+    parser.add_argument("--algos", nargs="+", default=list(RECIPES), choices=list(RECIPES))
+    parser.add_argument("--force", action="store_true", help="rewrite the files (drops hand edits)")
+    args = parser.parse_args(list(argv))
+    written = write_configs(args.algos, registered_ids(), args.config_dir, force=args.force)
+    for path, ids in written.items():
+        print(f"{path}: wrote {len(ids)} entries")
+    if not written:
+        print("every registered id has an entry in every file")

@@ -1,0 +1,110 @@
+"""rl_zoo3's ``ExperimentManager`` with what this project's runs need on top.
+
+- Action noise written as a YAML mapping (``action_noise: {type: ornstein-uhlenbeck, ...}``) is
+  converted once the action space is known, with the right ``dt`` (rl_zoo3's ``noise_type``
+  strings build SB3's OU noise with dt=0.01; SPEC section 6).
+- ``--save-freq`` checkpoints also save the replay buffer when ``--save-replay-buffer`` is given
+  (rl_zoo3 saves it only at the end of a run, so a killed run could not resume with it), and
+  ``-i rl_model_<N>_steps.zip`` loads the buffer saved with that checkpoint.
+- ``-i`` resumes: training continues the step counter of the loaded model and runs only the part
+  of the budget (``n_timesteps`` or ``-n``) that is left, instead of the whole budget again.
+- The run folder of the last manager made is kept in :attr:`ZooExperimentManager.last_save_path`
+  so that a caller of ``rl_zoo3.train.train()`` (which returns nothing) can find its outputs.
+
+A second run never overwrites a first: rl_zoo3 gives every run a new folder
+``<log folder>/<algo>/<env>_<id + 1>``, and a resumed run is a new run with a new folder.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+from rl_zoo3.exp_manager import ExperimentManager
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import CheckpointCallback
+from stable_baselines3.common.vec_env import VecEnv
+
+from ddpg_sb3.zoo.algos import action_noise_from_mapping
+
+CHECKPOINT_RE = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")
+
+
+def checkpoint_replay_buffer(model_path: str) -> str | None:
+    """The replay buffer SB3's ``CheckpointCallback`` saved with the checkpoint ``model_path``
+    (``rl_model_<N>_steps.zip`` -> ``rl_model_replay_buffer_<N>_steps.pkl``), if it exists."""
+    match = CHECKPOINT_RE.match(os.path.basename(model_path))
+    if match is None:
+        return None
+    name = f"{match['prefix']}_replay_buffer_{match['steps']}_steps.pkl"
+    path = os.path.join(os.path.dirname(model_path), name)
+    return path if os.path.isfile(path) else None
+
+
+class ZooExperimentManager(ExperimentManager):
+    """``ExperimentManager`` with YAML noise mappings, checkpointed replay buffers and resume."""
+
+    last_save_path: ClassVar[str | None] = None
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        ZooExperimentManager.last_save_path = self.save_path
+
+    def _preprocess_action_noise(
+        self, hyperparams: dict[str, Any], saved_hyperparams: dict[str, Any], env: VecEnv
+    ) -> dict[str, Any]:
+        hyperparams = super()._preprocess_action_noise(hyperparams, saved_hyperparams, env)
+        spec = hyperparams.get("action_noise")
+        if isinstance(spec, Mapping):
+            hyperparams["action_noise"] = action_noise_from_mapping(
+                spec, self.n_actions, env.num_envs
+            )
+            if self.verbose > 0:
+                print(f"Applying action noise {dict(spec)}")
+        return hyperparams
+
+    def create_callbacks(self) -> None:
+        super().create_callbacks()
+        for callback in self.callbacks:
+            if isinstance(callback, CheckpointCallback):
+                callback.save_replay_buffer = self.save_replay_buffer
+
+    def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
+        model = super()._load_pretrained_agent(hyperparams, env)
+        # rl_zoo3 only looks for the end-of-run ``replay_buffer.pkl``.
+        buffer_path = checkpoint_replay_buffer(self.trained_agent)
+        if buffer_path is not None and hasattr(model, "load_replay_buffer"):
+            print(f"Loading the checkpoint's replay buffer {buffer_path}")
+            model.load_replay_buffer(buffer_path, truncate_last_traj=self.truncate_last_trajectory)
+        return model
+
+    def learn(self, model: BaseAlgorithm) -> None:
+        if not self.continue_training:
+            super().learn(model)
+            return
+        done = model.num_timesteps
+        remaining = self.n_timesteps - done
+        print(f"Resuming at step {done}: {max(remaining, 0)} of {self.n_timesteps} steps left")
+        if remaining <= 0:
+            return
+        # rl_zoo3's learn() calls model.learn(n), which restarts the step counter: this is the
+        # same call (callbacks, log interval, clean-up) with the counter kept, so schedules,
+        # checkpoint names and logs continue where the run stopped.
+        kwargs: dict[str, Any] = {}
+        if self.log_interval > -1:
+            kwargs["log_interval"] = self.log_interval
+        elif self.log_interval < -1:
+            kwargs["log_interval"] = None
+        if self.callbacks:
+            kwargs["callback"] = self.callbacks
+        try:
+            model.learn(remaining, reset_num_timesteps=False, **kwargs)
+        except KeyboardInterrupt:
+            pass  # as rl_zoo3: the model is still saved
+        finally:
+            if self.callbacks:
+                self.callbacks[0].on_training_end()
+            if model.env is not None:
+                model.env.close()

@@ -1,0 +1,473 @@
+"""Checks a zoo YAML file before rl_zoo3 sees it: unknown keys, wrong types, unregistered ids.
+
+rl_zoo3 reads a hyper-parameter file, removes the keys it handles itself (``n_timesteps``,
+``n_envs``, ``normalize``, ``env_kwargs``, ``noise_type``, ...) and passes the rest to the
+algorithm's constructor, so a typo surfaces as a ``TypeError`` deep inside SB3 after the env was
+built, or not at all (a misspelled ``env_kwargs`` key of an env with ``**kwargs``). Here the valid
+keys are derived from the same places rl_zoo3 sends them:
+
+- entry keys: rl_zoo3's own keys (:data:`ZOO_KEYS`) plus the parameters of the algorithm's
+  ``__init__``, minus those rl_zoo3 passes itself (``env``, ``seed``, ``device``, ...);
+- ``policy_kwargs``: the parameters of the policy class the entry's ``policy`` names;
+- ``replay_buffer_kwargs``: the parameters of the replay buffer class;
+- ``env_kwargs``: the parameters of the env's entry point;
+
+and the types from their annotations (``int``, ``float | Schedule``, ``list[int] | None``, ...),
+read with the YAML conversions rl_zoo3 applies (``"lin_1e-3"`` schedules, lists for tuples).
+
+Every problem names the file, the entry and the key; :class:`ConfigError` lists all of them.
+"""
+
+from __future__ import annotations
+
+import collections.abc
+import dataclasses
+import difflib
+import inspect
+import re
+import types
+import typing
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import rl_zoo3.exp_manager
+import yaml
+from gymnasium.envs.registration import load_env_creator
+from rl_zoo3.utils import ALGOS, get_class_by_name
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.buffers import ReplayBuffer
+
+from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE, noise_mapping_errors
+
+# Keys rl_zoo3's ExperimentManager consumes itself, with the YAML types it accepts.
+ZOO_KEYS: dict[str, tuple[Any, ...]] = {
+    "n_timesteps": (int, float),
+    "n_envs": (int,),
+    "normalize": (bool, dict),
+    "env_kwargs": (dict,),
+    "monitor_kwargs": (dict,),
+    "frame_stack": (int,),
+    "env_wrapper": (str, list, dict, type(None)),
+    "vec_env_wrapper": (str, list, dict, type(None)),
+    "callback": (str, list, dict, type(None)),
+    "noise_type": (str, type(None)),
+    "noise_std": (int, float),
+}
+REQUIRED_KEYS = ("n_timesteps", "policy")
+# Constructor parameters rl_zoo3 fills from the command line: a YAML value would be passed twice.
+PASSED_BY_ZOO = {
+    "env": "the environment comes from --env",
+    "seed": "set it with --seed",
+    "verbose": "set it with --verbose",
+    "device": "set it with --device",
+    "tensorboard_log": "set it with -tb/--tensorboard-log",
+    "_init_setup_model": "private to SB3",
+}
+# Keys rl_zoo3 turns from "lin_<value>" strings into schedules (ExperimentManager).
+SCHEDULE_KEYS = {"learning_rate", "clip_range", "clip_range_vf", "delta_std"}
+# ... and those PaperDDPG reads the same way itself.
+PAPER_SCHEDULE_KEYS = {"actor_learning_rate", "critic_learning_rate"}
+SCHEDULE_RE = re.compile(r"^lin_[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+NOISE_TYPES = ("normal", OU_NOISE)
+# Entries rl_zoo3 looks up besides env ids.
+SPECIAL_ENTRIES = ("default", "atari")
+# Parameters of these constructors that SB3 fills itself.
+POLICY_POSITIONAL = {"self", "observation_space", "action_space", "lr_schedule"}
+BUFFER_POSITIONAL = {
+    "self",
+    "buffer_size",
+    "observation_space",
+    "action_space",
+    "device",
+    "n_envs",
+    "optimize_memory_usage",
+    "env",
+}
+# Per-algorithm keys that exist in the signature but must not be used, and why.
+FORBIDDEN_KEYS: dict[str, dict[str, str]] = {
+    ALGO_NAME: {
+        "learning_rate": "ddpg_paper has separate rates: use actor_learning_rate and "
+        "critic_learning_rate",
+    },
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """One problem of a config file."""
+
+    file: str
+    entry: str
+    key: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.file}: entry {self.entry!r}: key {self.key!r}: {self.message}"
+
+
+class ConfigError(ValueError):
+    """A zoo config file has problems; ``problems`` lists them all."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = problems
+        lines = "\n".join(f"  {p}" for p in problems)
+        super().__init__(f"invalid zoo config ({len(problems)} problem(s)):\n{lines}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameters:
+    """The keyword parameters of a callable: name -> annotation (``Any`` when unknown)."""
+
+    types: dict[str, Any]
+    open_ended: bool  # takes **kwargs whose names cannot be known
+
+    def unknown(self, key: str) -> bool:
+        return not self.open_ended and key not in self.types
+
+
+def _annotation(func: Callable[..., Any], param: inspect.Parameter) -> Any:
+    """The annotation of one parameter, evaluated alone: ``typing.get_type_hints`` fails on a
+    whole signature when one annotation has an unresolvable forward reference (SB3's ``GymEnv``
+    refers to ``"VecEnv"``). ``Any`` when it cannot be evaluated."""
+    annotation = param.annotation
+    if annotation is param.empty:
+        return Any
+    if isinstance(annotation, str):  # modules with ``from __future__ import annotations``
+        try:
+            return eval(annotation, getattr(func, "__globals__", {}))
+        except Exception:
+            return Any
+    return annotation
+
+
+def parameters(func: Callable[..., Any], skip: set[str] = frozenset()) -> Parameters:  # type: ignore[assignment]
+    """Keyword parameters of ``func`` (a class means its ``__init__``, following ``**kwargs``
+    into the base classes, as ``super().__init__(**kwargs)`` does)."""
+    found: dict[str, Any] = {}
+    targets = (
+        [c.__init__ for c in func.__mro__ if "__init__" in vars(c)]
+        if isinstance(func, type)
+        else [func]
+    )
+    for target in targets:
+        open_ended = False
+        for name, param in inspect.signature(target).parameters.items():
+            if param.kind is param.VAR_KEYWORD:
+                open_ended = True
+            elif param.kind is not param.VAR_POSITIONAL and name not in skip:
+                found.setdefault(name, _annotation(target, param))
+        if not open_ended:
+            return Parameters(found, open_ended=False)
+        if target is object.__init__:
+            break
+    return Parameters(found, open_ended=True)
+
+
+def type_name(tp: Any) -> str:
+    """A readable name of an annotation."""
+    if tp is type(None):
+        return "null"
+    if isinstance(tp, type) and not typing.get_args(tp):
+        return tp.__name__
+    return str(tp).replace("typing.", "").replace("collections.abc.", "")
+
+
+def accepts(tp: Any, value: Any) -> bool:
+    """Whether the YAML value ``value`` fits the annotation ``tp`` (after rl_zoo3's conversions:
+    lists become tuples, ``"lin_<x>"`` strings become schedules). Annotations that YAML cannot
+    express (a class, an object) reject every value; unknown typing constructs accept all."""
+    if tp is Any or tp is inspect.Parameter.empty:
+        return True
+    if isinstance(tp, typing.TypeVar):
+        return tp.__bound__ is None or accepts(tp.__bound__, value)
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        return any(accepts(arg, value) for arg in args)
+    if origin is typing.Literal:
+        return value in args
+    if tp is type(None):
+        return value is None
+    if tp is bool:
+        return isinstance(value, bool)
+    if tp is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if tp is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if tp is str:
+        return isinstance(value, str)
+    if origin is collections.abc.Callable or tp is collections.abc.Callable:
+        # A schedule: rl_zoo3 and PaperDDPG read "lin_<initial value>".
+        return isinstance(value, str) and SCHEDULE_RE.match(value) is not None
+    if origin is type:
+        return False  # a class: YAML holds no classes (rl_zoo3 converts only specific keys)
+    if origin in (tuple, list, collections.abc.Sequence) or tp in (tuple, list):
+        if not isinstance(value, list):
+            return False
+        if origin is tuple and args and args[-1] is not Ellipsis:
+            return len(value) == len(args) and all(map(accepts, args, value))
+        return not args or all(accepts(args[0], v) for v in value)
+    if origin in (dict, collections.abc.Mapping) or tp in (dict, collections.abc.Mapping):
+        if not isinstance(value, dict):
+            return False
+        return len(args) != 2 or all(accepts(args[1], v) for v in value.values())
+    if isinstance(tp, type):
+        return isinstance(value, tp)
+    return True
+
+
+def _type_problem(tp: Any, value: Any) -> str:
+    return f"wrong type: expected {type_name(tp)}, got {type(value).__name__} {value!r}"
+
+
+class _EntryChecker:
+    """Checks one entry of one file for one algorithm."""
+
+    def __init__(
+        self, file: str, entry: str, algo: str, algo_class: type[BaseAlgorithm], hyperparams: Any
+    ) -> None:
+        self.file, self.entry, self.algo, self.algo_class = file, entry, algo, algo_class
+        self.hyperparams = hyperparams if isinstance(hyperparams, dict) else {}
+        self.problems: list[Problem] = []
+
+    def problem(self, key: str, message: str) -> None:
+        self.problems.append(Problem(self.file, self.entry, key, message))
+
+    def check(self, hyperparams: Any) -> list[Problem]:
+        if not isinstance(hyperparams, dict):
+            self.problem(
+                "-", f"an entry must be a mapping of keys, got {type(hyperparams).__name__}"
+            )
+            return self.problems
+        constructor = parameters(self.algo_class, skip={"self", "policy_kwargs"})
+        for key in REQUIRED_KEYS:
+            if key not in hyperparams:
+                self.problem(key, "missing (rl_zoo3 needs it)")
+        for key, value in hyperparams.items():
+            self.check_key(str(key), value, constructor)
+        if "noise_type" in hyperparams and "noise_std" not in hyperparams:
+            self.problem("noise_std", "missing: rl_zoo3 needs it with noise_type")
+        return self.problems
+
+    def check_key(self, key: str, value: Any, constructor: Parameters) -> None:
+        special = getattr(self, f"check_{key}", None)
+        if key in FORBIDDEN_KEYS.get(self.algo, {}):
+            self.problem(key, FORBIDDEN_KEYS[self.algo][key])
+        elif key in PASSED_BY_ZOO:
+            self.problem(key, f"not allowed in a config: {PASSED_BY_ZOO[key]}")
+        elif special is not None:
+            special(value)
+        elif key in ZOO_KEYS:
+            if not isinstance(value, ZOO_KEYS[key]) or (
+                isinstance(value, bool) and bool not in ZOO_KEYS[key]
+            ):
+                expected = " or ".join(type_name(t) for t in ZOO_KEYS[key])
+                self.problem(
+                    key, f"wrong type: expected {expected}, got {type(value).__name__} {value!r}"
+                )
+        elif key not in constructor.types:
+            known = sorted({*ZOO_KEYS, *constructor.types} - set(PASSED_BY_ZOO) - {"self"})
+            close = difflib.get_close_matches(key, known, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            self.problem(key, f"unknown key for {self.algo} ({self.algo_class.__name__}){hint}")
+        elif key in (SCHEDULE_KEYS | PAPER_SCHEDULE_KEYS) and isinstance(value, str):
+            if not SCHEDULE_RE.match(value):
+                self.problem(key, f"a schedule string must look like 'lin_0.001', got {value!r}")
+        elif not accepts(constructor.types[key], value):
+            self.problem(key, _type_problem(constructor.types[key], value))
+
+    def resolve_policy(self, name: str) -> type | None:
+        if name in self.algo_class.policy_aliases:
+            return self.algo_class.policy_aliases[name]
+        if "." in name:
+            try:
+                return get_class_by_name(name)
+            except (ImportError, AttributeError, ValueError):
+                return None
+        return None
+
+    def check_policy(self, value: Any) -> None:
+        if not isinstance(value, str):
+            self.problem("policy", _type_problem(str, value))
+        elif self.resolve_policy(value) is None:
+            known = sorted(self.algo_class.policy_aliases)
+            self.problem(
+                "policy",
+                f"unknown policy {value!r} for {self.algo}; known: {known} or a dotted class path",
+            )
+
+    def check_policy_kwargs(self, value: Any) -> None:
+        if not isinstance(value, dict):
+            self.problem(
+                "policy_kwargs",
+                _type_problem(dict, value) + " (write a YAML mapping, not a string to eval)",
+            )
+            return
+        # The entry's policy (check_policy reports it when it does not resolve).
+        name = self.hyperparams.get("policy")
+        policy = self.resolve_policy(name) if isinstance(name, str) else None
+        if policy is None:
+            return
+        self.check_kwargs(
+            "policy_kwargs", value, parameters(policy, skip=POLICY_POSITIONAL), policy.__name__
+        )
+
+    def check_replay_buffer_class(self, value: Any) -> None:
+        if not isinstance(value, str):
+            self.problem("replay_buffer_class", _type_problem(str, value))
+            return
+        try:
+            # rl_zoo3 evaluates this string in its exp_manager module: check it the same way.
+            buffer = eval(value, vars(rl_zoo3.exp_manager))
+        except Exception as exc:
+            self.problem("replay_buffer_class", f"rl_zoo3 cannot evaluate {value!r}: {exc}")
+            return
+        if not (isinstance(buffer, type) and issubclass(buffer, ReplayBuffer)):
+            self.problem("replay_buffer_class", f"{value!r} is not a replay buffer class")
+
+    def check_replay_buffer_kwargs(self, value: Any) -> None:
+        if not isinstance(value, dict):
+            self.problem("replay_buffer_kwargs", _type_problem(dict, value))
+            return
+        name = self.hyperparams.get("replay_buffer_class")
+        try:
+            buffer = (
+                eval(name, vars(rl_zoo3.exp_manager)) if isinstance(name, str) else ReplayBuffer
+            )
+        except Exception:  # reported by check_replay_buffer_class
+            return
+        if isinstance(buffer, type):
+            self.check_kwargs(
+                "replay_buffer_kwargs",
+                value,
+                parameters(buffer, skip=BUFFER_POSITIONAL),
+                buffer.__name__,
+            )
+
+    def check_action_noise(self, value: Any) -> None:
+        if self.algo != ALGO_NAME:
+            self.problem(
+                "action_noise",
+                "plain rl_zoo3 passes this value unconverted: use noise_type and noise_std",
+            )
+        elif value is None or value == "paper":
+            return
+        elif not isinstance(value, dict):
+            self.problem(
+                "action_noise",
+                f"wrong type: expected a mapping like {{type: {OU_NOISE}, sigma: 0.2}}, 'paper' "
+                f"or null, got {type(value).__name__} {value!r}",
+            )
+        else:
+            for message in noise_mapping_errors(value):
+                self.problem("action_noise", message)
+
+    def check_noise_type(self, value: Any) -> None:
+        if value is not None and value not in NOISE_TYPES:
+            self.problem("noise_type", f"must be one of {NOISE_TYPES} or null, got {value!r}")
+        elif value == OU_NOISE and self.algo == ALGO_NAME:
+            self.problem(
+                "noise_type",
+                "rl_zoo3 builds this OU noise with dt=0.01, not the paper's dt=1: leave "
+                "action_noise out (PaperDDPG's default) or write "
+                f"action_noise: {{type: {OU_NOISE}, sigma: 0.2}}",
+            )
+
+    def check_env_kwargs(self, value: Any) -> None:
+        if not isinstance(value, dict):
+            self.problem("env_kwargs", _type_problem(dict, value))
+            return
+        if self.entry not in gym.registry:
+            return
+        accepted = env_parameters(self.entry)
+        if accepted is not None:
+            self.check_kwargs("env_kwargs", value, accepted, self.entry)
+
+    def check_kwargs(
+        self, key: str, value: dict[str, Any], accepted: Parameters, owner: str
+    ) -> None:
+        for name, item in value.items():
+            if accepted.unknown(name):
+                close = difflib.get_close_matches(str(name), list(accepted.types), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                self.problem(f"{key}.{name}", f"unknown key for {owner}{hint}")
+            elif name in accepted.types and not accepts(accepted.types[name], item):
+                self.problem(f"{key}.{name}", _type_problem(accepted.types[name], item))
+
+
+def env_parameters(env_id: str) -> Parameters | None:
+    """Keyword parameters of the entry point of ``env_id``; for a wrapper entry point with
+    ``**kwargs`` and an ``env_id`` argument (the pixel ids), those of the wrapped id too.
+    None when the entry point is not importable here."""
+    spec = gym.spec(env_id)
+    try:
+        creator = (
+            load_env_creator(spec.entry_point)
+            if isinstance(spec.entry_point, str)
+            else spec.entry_point
+        )
+    except (ImportError, AttributeError, ModuleNotFoundError):
+        return None
+    accepted = parameters(creator, skip={"self"})
+    inner = spec.kwargs.get("env_id")
+    if accepted.open_ended and isinstance(inner, str) and inner in gym.registry:
+        inner_accepted = env_parameters(inner)
+        if inner_accepted is not None:
+            return Parameters({**inner_accepted.types, **accepted.types}, inner_accepted.open_ended)
+    return accepted
+
+
+def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Problem]:
+    """Problems of one entry of ``file`` for ``algo`` (a key of rl_zoo3's ``ALGOS``)."""
+    if entry not in gym.registry and entry not in SPECIAL_ENTRIES:
+        close = difflib.get_close_matches(entry, list(gym.registry), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        return [Problem(file, entry, "-", f"{entry!r} is not a registered environment id{hint}")]
+    return _EntryChecker(file, entry, algo, ALGOS[algo], hyperparams).check(hyperparams)
+
+
+def load_config(path: str | Path) -> dict[str, Any]:
+    """The entries of a zoo YAML file."""
+    with open(path) as f:
+        data = yaml.safe_load(f)
+    if not isinstance(data, dict):
+        raise ConfigError(
+            [Problem(str(path), "-", "-", "the file must be a mapping of env ids to entries")]
+        )
+    return data
+
+
+def validate_config(
+    path: str | Path, algo: str, entries: list[str] | None = None
+) -> dict[str, Any]:
+    """Checks every entry of the zoo YAML file ``path`` (or only ``entries``) for ``algo``;
+    returns the entries, raises :class:`ConfigError` listing every problem."""
+    if algo not in ALGOS:
+        raise ValueError(f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}")
+    data = load_config(path)
+    problems: list[Problem] = []
+    for entry, hyperparams in data.items():
+        if entries is None or entry in entries:
+            problems += check_entry(str(path), str(entry), hyperparams, algo)
+    if problems:
+        raise ConfigError(problems)
+    return data
+
+
+def algo_of(path: str | Path) -> str:
+    """The algorithm a config file is for, from its name (``zoo_configs/td3.yml`` -> ``td3``)."""
+    return Path(path).stem
+
+
+__all__ = [
+    "ConfigError",
+    "Problem",
+    "accepts",
+    "algo_of",
+    "check_entry",
+    "env_parameters",
+    "load_config",
+    "parameters",
+    "validate_config",
+]
