@@ -38,6 +38,9 @@ class EnvEntry:
         kwargs: constructor arguments that define this variant of the task.
         simulator: ``"mujoco"`` or ``"bullet"``.
         paper_task: the name of the task in the paper's Table 1, when it has one.
+        pixels: whether a pixel version (``<Task>Pixels-vN``) is derived. Off for the
+            goal-conditioned rows: HER relabels goals in state space, and an image in place of
+            the observation would leave the goal out of sight.
     """
 
     name: str
@@ -46,6 +49,7 @@ class EnvEntry:
     kwargs: Mapping[str, Any] = field(default_factory=dict)
     simulator: str = "mujoco"
     paper_task: str | None = None
+    pixels: bool = True
 
     @property
     def id(self) -> str:
@@ -120,10 +124,11 @@ ENV_TABLE: tuple[EnvEntry, ...] = (
         paper_task="gripperRandom",
     ),
     # GripperRandom in gymnasium-robotics' goal-conditioned form (Dict obs), for HER.
-    EnvEntry("GripperGoal-v0", "ddpg_envs.mujoco.gripper:GripperGoalEnv", 1000),
+    EnvEntry("GripperGoal-v0", "ddpg_envs.mujoco.gripper:GripperGoalEnv", 1000, pixels=False),
     # PyBullet tasks (ddpg_envs/bullet): the Franka Panda Jenga family of seed 002.
     # 3000 steps: the paper's episode limit. JengaTarget-v0 draws the target per episode and
-    # shows it in the observation (the authors' "dynamic input"; pass target=... to fix it).
+    # shows it in the observation (the authors' "dynamic input"; pass target=... to fix it)
+    # and, red, in images (so its pixel version shows it too).
     # JengaPlace-v0 is goal-conditioned for HER and uses ee_delta control, the mode users train
     # first; 600 steps = 10 simulated seconds, time to reach, push and settle at ~0.45 m/s.
     EnvEntry(
@@ -146,6 +151,7 @@ ENV_TABLE: tuple[EnvEntry, ...] = (
         600,
         {"target": "middle", "control_mode": "ee_delta"},
         simulator="bullet",
+        pixels=False,
     ),
 )
 
@@ -191,8 +197,8 @@ def pixel_entry(e: EnvEntry) -> EnvEntry:
 
 
 def pixel_entries() -> tuple[EnvEntry, ...]:
-    """The pixel version of every row of :data:`ENV_TABLE`, in table order."""
-    return tuple(pixel_entry(e) for e in ENV_TABLE)
+    """The pixel version of every row of :data:`ENV_TABLE` that has one, in table order."""
+    return tuple(pixel_entry(e) for e in ENV_TABLE if e.pixels)
 
 
 def pixel_env_ids(simulator: str | None = None) -> list[str]:

@@ -8,7 +8,10 @@ cd "$(dirname "$0")/.."
 
 PYTHON=${PYTHON:-python3}
 VENV=${VENV:-.venv}
-TORCH_SPEC=${TORCH_SPEC:-torch==2.13.0}
+# The CPU build of torch. Where a local wheel of it exists (pip's find-links) this takes it;
+# elsewhere PyPI has no "+cpu" build and the step falls back to PyTorch's own CPU index.
+TORCH_SPEC=${TORCH_SPEC:-torch==2.13.0+cpu}
+TORCH_CPU_INDEX=${TORCH_CPU_INDEX:-https://download.pytorch.org/whl/cpu}
 GL_PACKAGES="libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libopengl0 libosmesa6"
 
 say() { printf '\033[1m[setup]\033[0m %s\n' "$*"; }
@@ -26,10 +29,13 @@ PIP=("$VENV/bin/python" -m pip --disable-pip-version-check -q)
 
 if ! "$VENV/bin/python" -c "import torch" 2>/dev/null; then
   say "installing the CPU build of PyTorch ($TORCH_SPEC) before anything else"
-  if ! "${PIP[@]}" install "$TORCH_SPEC"; then
-    echo "Could not install $TORCH_SPEC. Install a CPU build of torch into $VENV yourself" \
-      "(see pytorch.org for the CPU wheel index), then re-run this script." >&2
-    exit 1
+  if ! "${PIP[@]}" install "$TORCH_SPEC" 2>/dev/null; then
+    say "no local $TORCH_SPEC; trying PyTorch's CPU index ($TORCH_CPU_INDEX)"
+    if ! "${PIP[@]}" install "${TORCH_SPEC%+cpu}" --index-url "$TORCH_CPU_INDEX"; then
+      echo "Could not install a CPU build of torch. Install one into $VENV yourself, then" \
+        "re-run this script (any torch >= 2.3 works)." >&2
+      exit 1
+    fi
   fi
 fi
 

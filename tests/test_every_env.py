@@ -74,6 +74,8 @@ def test_bad_actions_raise_clear_errors(env_id):
     expected = re.escape(f"expected shape {env.action_space.shape}")
     with pytest.raises(ValueError, match=rf"{name}.*{expected}"):
         env.step(np.zeros(env.action_space.shape[0] + 1, dtype=np.float32))
+    with pytest.raises(ValueError, match=rf"{name}.*numeric"):
+        env.step("push")
     env.step(good)  # the env is still usable after rejected actions
     env.close()
 

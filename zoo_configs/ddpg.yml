@@ -270,16 +270,6 @@ ddpg_envs/GripperRandomPixels-v0:
   policy_kwargs:
     net_arch: [400, 300]
 
-ddpg_envs/GripperGoalPixels-v0:
-  n_timesteps: 1000000
-  policy: CnnPolicy
-  learning_starts: 10000
-  noise_type: normal
-  noise_std: 0.1
-  buffer_size: 100000
-  policy_kwargs:
-    net_arch: [400, 300]
-
 ddpg_envs/JengaPixels-v0:
   n_timesteps: 1000000
   policy: CnnPolicy
@@ -291,16 +281,6 @@ ddpg_envs/JengaPixels-v0:
     net_arch: [400, 300]
 
 ddpg_envs/JengaTargetPixels-v0:
-  n_timesteps: 1000000
-  policy: CnnPolicy
-  learning_starts: 10000
-  noise_type: normal
-  noise_std: 0.1
-  buffer_size: 100000
-  policy_kwargs:
-    net_arch: [400, 300]
-
-ddpg_envs/JengaPlacePixels-v0:
   n_timesteps: 1000000
   policy: CnnPolicy
   learning_starts: 10000

@@ -509,24 +509,6 @@ ddpg_envs/GripperRandomPixels-v0:
     batch_norm: true
     critic_weight_decay: 0.01
 
-ddpg_envs/GripperGoalPixels-v0:
-  n_timesteps: 1000000
-  policy: PaperCnnPolicy
-  actor_learning_rate: 0.0001
-  critic_learning_rate: 0.001
-  gamma: 0.99
-  tau: 0.001
-  batch_size: 16
-  buffer_size: 400000
-  learning_starts: 100
-  train_freq: 1
-  gradient_steps: 1
-  action_noise: {type: ornstein-uhlenbeck, sigma: 0.2, theta: 0.15, dt: 1.0}
-  policy_kwargs:
-    net_arch: [200, 200]
-    batch_norm: true
-    critic_weight_decay: 0.01
-
 ddpg_envs/JengaPixels-v0:
   n_timesteps: 1000000
   policy: PaperCnnPolicy
@@ -546,24 +528,6 @@ ddpg_envs/JengaPixels-v0:
     critic_weight_decay: 0.01
 
 ddpg_envs/JengaTargetPixels-v0:
-  n_timesteps: 1000000
-  policy: PaperCnnPolicy
-  actor_learning_rate: 0.0001
-  critic_learning_rate: 0.001
-  gamma: 0.99
-  tau: 0.001
-  batch_size: 16
-  buffer_size: 400000
-  learning_starts: 100
-  train_freq: 1
-  gradient_steps: 1
-  action_noise: {type: ornstein-uhlenbeck, sigma: 0.2, theta: 0.15, dt: 1.0}
-  policy_kwargs:
-    net_arch: [200, 200]
-    batch_norm: true
-    critic_weight_decay: 0.01
-
-ddpg_envs/JengaPlacePixels-v0:
   n_timesteps: 1000000
   policy: PaperCnnPolicy
   actor_learning_rate: 0.0001

@@ -234,20 +234,6 @@ ddpg_envs/GripperRandomPixels-v0:
   clip_range: 0.2
   ent_coef: 0.0
 
-ddpg_envs/GripperGoalPixels-v0:
-  n_timesteps: 1000000
-  policy: CnnPolicy
-  n_envs: 1
-  normalize: {norm_obs: false, norm_reward: true}
-  n_steps: 2048
-  batch_size: 64
-  n_epochs: 10
-  gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: 0.0003
-  clip_range: 0.2
-  ent_coef: 0.0
-
 ddpg_envs/JengaPixels-v0:
   n_timesteps: 1000000
   policy: CnnPolicy
@@ -263,20 +249,6 @@ ddpg_envs/JengaPixels-v0:
   ent_coef: 0.0
 
 ddpg_envs/JengaTargetPixels-v0:
-  n_timesteps: 1000000
-  policy: CnnPolicy
-  n_envs: 1
-  normalize: {norm_obs: false, norm_reward: true}
-  n_steps: 2048
-  batch_size: 64
-  n_epochs: 10
-  gamma: 0.99
-  gae_lambda: 0.95
-  learning_rate: 0.0003
-  clip_range: 0.2
-  ent_coef: 0.0
-
-ddpg_envs/JengaPlacePixels-v0:
   n_timesteps: 1000000
   policy: CnnPolicy
   n_envs: 1

@@ -70,10 +70,6 @@ ddpg_envs/GripperPixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_s
 
 ddpg_envs/GripperRandomPixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_starts: 10000, buffer_size: 100000}
 
-ddpg_envs/GripperGoalPixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_starts: 10000, buffer_size: 100000}
-
 ddpg_envs/JengaPixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_starts: 10000, buffer_size: 100000}
 
 ddpg_envs/JengaTargetPixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_starts: 10000, buffer_size: 100000}
-
-ddpg_envs/JengaPlacePixels-v0: {n_timesteps: 1000000, policy: CnnPolicy, learning_starts: 10000, buffer_size: 100000}

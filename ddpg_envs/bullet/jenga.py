@@ -128,6 +128,9 @@ class JengaEnv(gym.Env):
       "dynamic input".
     * ``target_in_obs`` = ``None``: appends the one-hot target; ``None`` means "only if the target
       is random" (a fixed target needs no input).
+    * ``mark_target`` = ``None``: colours the target block red in rendered images, so that pixel
+      observations (``JengaTargetPixels-v0``) show which block to touch; ``None`` means "only if
+      the target is random" (``Jenga-v0`` keeps the paper's look).
     * ``control_mode`` = ``"torque"``: the paper's action.
     * ``time_step`` = 1/240 s: PyBullet's default, which a custom env like the authors' uses
       unless it says otherwise; ``n_substeps`` = 4: 60 actions per second, a usual rate for
@@ -163,6 +166,7 @@ class JengaEnv(gym.Env):
         self,
         target: str = "middle",
         target_in_obs: bool | None = None,
+        mark_target: bool | None = None,
         control_mode: str = "torque",
         time_step: float = TIME_STEP,
         n_substeps: int = N_SUBSTEPS,
@@ -219,6 +223,12 @@ class JengaEnv(gym.Env):
         self.camera = {**DEFAULT_CAMERA, **(camera or {})}
         self.target = target
         self.target_in_obs = (target == "random") if target_in_obs is None else bool(target_in_obs)
+        self.mark_target = (target == "random") if mark_target is None else bool(mark_target)
+        if not time_step > 0 or int(n_substeps) < 1:
+            raise ValueError(
+                f"{type(self).__name__}: time_step must be > 0 and n_substeps >= 1, got "
+                f"time_step={time_step!r}, n_substeps={n_substeps!r}"
+            )
         self.n_substeps = int(n_substeps)
         self.joint_noise = float(joint_noise)
         self.render_mode = render_mode
@@ -328,6 +338,8 @@ class JengaEnv(gym.Env):
         q0 = self._stow + self.np_random.uniform(-self.joint_noise, self.joint_noise, 7)
         self.robot.reset(np.clip(q0, self.robot.lower, self.robot.upper))
         self.task.reset(self.np_random)
+        if self.mark_target:
+            self.task.mark(self._target_index)
         self._reset_goal()
         obs, reward, info = self._evaluate(*self.task.read())
         self._last_obs, self._last_reward = obs, reward

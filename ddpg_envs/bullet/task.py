@@ -27,6 +27,7 @@ BLOCK_REST_Z = TABLE_TOP + BLOCK_SIZE[0] / 2
 # Seen from the arm (looking along +x), "left" is +y.
 TARGETS = ("left", "middle", "right")
 TARGET_SIDE = {"left": 1.0, "middle": 0.0, "right": -1.0}
+TARGET_RGBA = (0.9, 0.15, 0.1, 1.0)  # the marked target block: red, unlike the wooden others
 # A block whose centre is this far below the table top has left the table.
 OFF_TABLE_DROP = 0.05  # m
 OFF_TABLE_Z = TABLE_TOP - OFF_TABLE_DROP
@@ -84,6 +85,23 @@ class JengaTask:
         )
         self.start = self.nominal.copy()
         self._client = c
+        # Each block's own colour, to restore when another block becomes the marked target.
+        self._colors = [
+            [(shape[1], shape[7]) for shape in p.getVisualShapeData(body, physicsClientId=c)]
+            for body in self.blocks
+        ]
+        self._marked: int | None = None
+
+    def mark(self, index: int | None) -> None:
+        """Colours block ``index`` with :data:`TARGET_RGBA` (``None``: no block), so that a
+        camera sees which block is the target; the other blocks get their own colours back."""
+        if index == self._marked:
+            return
+        for i, (body, colors) in enumerate(zip(self.blocks, self._colors, strict=True)):
+            for link, color in colors:
+                rgba = TARGET_RGBA if i == index else color
+                p.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=self._client)
+        self._marked = index
 
     def reset(self, rng: np.random.Generator) -> None:
         """Puts the blocks upright at rest at their nominal positions plus seeded noise."""

@@ -37,7 +37,12 @@ class ActionChecker:
 
     def __call__(self, action: object) -> np.ndarray:
         """Returns the action as a float64 array inside the bounds (a new array)."""
-        a = np.array(action, dtype=np.float64)  # copies: the caller's array is never modified
+        try:
+            a = np.array(action, dtype=np.float64)  # copies: the caller's array is never modified
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"{self.env_name}: action must be numeric with shape {self.shape}, got {action!r}"
+            ) from None
         if a.shape != self.shape:
             raise ValueError(
                 f"{self.env_name}: action has shape {a.shape}, expected shape {self.shape}"

@@ -112,7 +112,7 @@ class CartpoleEnv(MujocoTaskEnv):
     ``ValueError``.
 
     ## Observation space
-    ``Box(-inf, inf, (5,), float64)``:
+    ``Box(-1e10, 1e10, (5,), float64)`` (MuJoCo's ``mjMAXVAL``: beyond it the state has diverged):
 
     | index | observation                         | unit  |
     |-------|-------------------------------------|-------|

@@ -127,7 +127,15 @@ def require_rendering() -> None:
 
 def render_error(cause: BaseException) -> RenderBackendError:
     """Wraps a failure to create a GL context in an error that says how to fix it."""
-    chosen = os.environ.get("MUJOCO_GL", "<unset>")
+    chosen = os.environ.get("MUJOCO_GL")
+    if chosen is None:
+        # select_backend found mujoco already imported, so mujoco chose on its own (GLFW,
+        # which needs a display).
+        return RenderBackendError(
+            f"MuJoCo could not create an OpenGL context: {cause}. mujoco was imported before "
+            "ddpg_envs could choose a headless backend: set MUJOCO_GL=egl (or osmesa) in the "
+            "environment, or import ddpg_envs.mujoco before mujoco."
+        )
     return RenderBackendError(
         f"MuJoCo could not create an OpenGL context with MUJOCO_GL={chosen!r}: {cause}. "
         f"{_INSTALL_HINT}"

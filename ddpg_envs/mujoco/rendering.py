@@ -108,6 +108,19 @@ def resolve_camera(model: mujoco.MjModel, camera: int | str | None) -> int:
     return int(camera)
 
 
+def refresh_poses(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """Brings body, geom, camera and light poses up to date with ``qpos``.
+
+    ``mj_step`` leaves them at the start of its last substep, so without this every image would
+    show the state one physics step old (a whole agent step on single-substep tasks). Only
+    position-derived quantities are written, all of which the next ``mj_step`` recomputes, so
+    rendering never changes a trajectory.
+    """
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)  # subtree centres, for cameras that track a body
+    mujoco.mj_camlight(model, data)
+
+
 class OffscreenRenderer:
     """Renders RGB images of one model at a fixed size and camera.
 
@@ -159,6 +172,7 @@ class OffscreenRenderer:
         """An ``(height, width, 3)`` uint8 image of ``data``'s current state."""
         if self._renderer is None:
             self._renderer = self._make_renderer()
+        refresh_poses(self.model, data)
         self._renderer.update_scene(data, camera=self.camera_id)
         return self._renderer.render(out=out)
 
@@ -186,6 +200,7 @@ class HumanViewer:
             import mujoco.viewer  # imports GLFW: only when a window is wanted
 
             self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
+        refresh_poses(self.model, self.data)
         self._viewer.sync()
 
     def close(self) -> None:

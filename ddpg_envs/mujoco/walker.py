@@ -52,6 +52,7 @@ class Walker(Task):
         self._bound_to: Physics | None = None
 
     def _bind(self, physics: Physics) -> None:
+        self._x_q = physics.joint_qpos_address("rootx")
         self._x_v = physics.joint_dof_address("rootx")
         self._z_q = physics.joint_qpos_address("rootz")
         self._pitch_q = physics.joint_qpos_address("rooty")
@@ -88,7 +89,7 @@ class Walker(Task):
         if self._bound_to is not physics:
             self._bind(physics)
         data = physics.data
-        obs = np.concatenate((data.qpos[self._x_v + 1 :], data.qvel))
+        obs = np.concatenate((data.qpos[self._x_q + 1 :], data.qvel))
         obs[0] += self._z0  # root z offset -> torso height above the floor
         return obs
 

@@ -84,6 +84,12 @@ def train(argv: Sequence[str]) -> Path | None:
             config = str(found)
             argv += ["-conf", config]
             print(f"Using {config} (no -conf given)")
+        elif args.env.startswith(NAMESPACE_PREFIX):
+            # rl_zoo3 would look in its own hyperparams/, which has no entry for our ids.
+            raise SystemExit(
+                f"no -conf given and {CONFIG_DIR / (args.algo + '.yml')} does not exist: pass "
+                "-conf with a zoo_configs/ file (they ship with the source repository)"
+            )
     if config is not None and config.endswith((".yml", ".yaml")):
         # Before anything is built: a bad key must not cost an env and a model first.
         validate_config(config, args.algo)

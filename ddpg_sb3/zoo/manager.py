@@ -5,7 +5,8 @@
   strings build SB3's OU noise with dt=0.01; SPEC section 6).
 - ``--save-freq`` checkpoints also save the replay buffer when ``--save-replay-buffer`` is given
   (rl_zoo3 saves it only at the end of a run, so a killed run could not resume with it), and
-  ``-i rl_model_<N>_steps.zip`` loads the buffer saved with that checkpoint.
+  ``-i rl_model_<N>_steps.zip`` loads the buffer saved with that checkpoint; checkpoints
+  always save ``VecNormalize`` statistics (PPO's configs normalize), and ``-i`` loads them.
 - ``-i`` resumes: training continues the step counter of the loaded model and runs only the part
   of the budget (``n_timesteps`` or ``-n``) that is left, instead of the whole budget again.
 - The run folder of the last manager made is kept in :attr:`ZooExperimentManager.last_save_path`
@@ -25,20 +26,21 @@ from typing import Any, ClassVar
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import CheckpointCallback
-from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from ddpg_sb3.zoo.algos import action_noise_from_mapping
 
 CHECKPOINT_RE = re.compile(r"^(?P<prefix>.+)_(?P<steps>\d+)_steps\.zip$")
 
 
-def checkpoint_replay_buffer(model_path: str) -> str | None:
-    """The replay buffer SB3's ``CheckpointCallback`` saved with the checkpoint ``model_path``
-    (``rl_model_<N>_steps.zip`` -> ``rl_model_replay_buffer_<N>_steps.pkl``), if it exists."""
+def checkpoint_companion(model_path: str, kind: str) -> str | None:
+    """A file SB3's ``CheckpointCallback`` saved beside the checkpoint ``model_path``, if it
+    exists: ``kind`` ``"replay_buffer"`` or ``"vecnormalize"`` (``rl_model_<N>_steps.zip`` ->
+    ``rl_model_<kind>_<N>_steps.pkl``)."""
     match = CHECKPOINT_RE.match(os.path.basename(model_path))
     if match is None:
         return None
-    name = f"{match['prefix']}_replay_buffer_{match['steps']}_steps.pkl"
+    name = f"{match['prefix']}_{kind}_{match['steps']}_steps.pkl"
     path = os.path.join(os.path.dirname(model_path), name)
     return path if os.path.isfile(path) else None
 
@@ -70,11 +72,28 @@ class ZooExperimentManager(ExperimentManager):
         for callback in self.callbacks:
             if isinstance(callback, CheckpointCallback):
                 callback.save_replay_buffer = self.save_replay_buffer
+                # Observation statistics are part of the policy's input: a run resumed without
+                # them would silently see differently scaled observations.
+                callback.save_vecnormalize = True
+
+    def _maybe_normalize(self, env: VecEnv, eval_env: bool) -> VecEnv:
+        # rl_zoo3 only looks for the end-of-run <env>/vecnormalize.pkl.
+        stats = (
+            checkpoint_companion(self.trained_agent, "vecnormalize") if self.trained_agent else None
+        )
+        if stats is None:
+            return super()._maybe_normalize(env, eval_env)
+        print(f"Loading the checkpoint's VecNormalize statistics {stats}")
+        env = VecNormalize.load(stats, env)
+        if eval_env:
+            env.training = False
+            env.norm_reward = False
+        return env
 
     def _load_pretrained_agent(self, hyperparams: dict[str, Any], env: VecEnv) -> BaseAlgorithm:
         model = super()._load_pretrained_agent(hyperparams, env)
         # rl_zoo3 only looks for the end-of-run ``replay_buffer.pkl``.
-        buffer_path = checkpoint_replay_buffer(self.trained_agent)
+        buffer_path = checkpoint_companion(self.trained_agent, "replay_buffer")
         if buffer_path is not None and hasattr(model, "load_replay_buffer"):
             print(f"Loading the checkpoint's replay buffer {buffer_path}")
             model.load_replay_buffer(buffer_path, truncate_last_traj=self.truncate_last_trajectory)

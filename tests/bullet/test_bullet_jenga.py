@@ -286,3 +286,24 @@ def test_a_rendering_env_has_the_same_physics():
         env.close()
     np.testing.assert_array_equal(runs[0], runs[1])
     np.testing.assert_array_equal(runs[0], runs[2])
+
+
+def red_pixels(image: np.ndarray) -> np.ndarray:
+    return (image[..., 0] > 80) & (image[..., 0] > 3 * image[..., 1])
+
+
+def test_random_target_is_marked_in_the_image_and_follows_the_target():
+    env = gym.make("ddpg_envs/JengaTarget-v0", render_mode="rgb_array", width=160, height=120)
+    red_columns = {}
+    for target in ("left", "right"):
+        env.reset(seed=0, options={"target": target})
+        image = env.render().astype(int)
+        red = red_pixels(image)
+        assert red.sum() >= 10, target  # the target block is drawn red (the wood is brown)
+        red_columns[target] = np.nonzero(red)[1].mean()
+    assert abs(red_columns["left"] - red_columns["right"]) > 5  # the mark moved with the target
+    env.close()
+    plain = gym.make("ddpg_envs/Jenga-v0", render_mode="rgb_array", width=160, height=120)
+    plain.reset(seed=0)
+    assert red_pixels(plain.render().astype(int)).sum() == 0
+    plain.close()

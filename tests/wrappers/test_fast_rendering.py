@@ -6,6 +6,7 @@ import time
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 import ddpg_envs  # noqa: F401  (registers the ids)
 from ddpg_envs.mujoco import mujoco
@@ -77,3 +78,20 @@ def test_changing_size_or_camera_remakes_the_one_fast_renderer():
     assert base.render_pixels(SIZE, SIZE, out=out) is out
     np.testing.assert_array_equal(out, fixed)
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["ddpg_envs/Cheetah-v0", "ddpg_envs/CartpoleSwingup-v0"])
+def test_frames_show_the_state_after_the_step_not_before(env_id):
+    # mj_step leaves body poses at the start of its last substep; a frame must show the state
+    # the agent is given, i.e. what a fresh forward pass of the same qpos/qvel draws.
+    stepped = gym.make(env_id).unwrapped
+    stepped.reset(seed=0)
+    for _ in range(10):
+        stepped.step(np.full(stepped.action_space.shape, 0.8, dtype=np.float32))
+    frame = stepped.render_pixels(64, 64).copy()
+    fresh = gym.make(env_id).unwrapped
+    fresh.reset(seed=1)
+    fresh.physics.set_state(stepped.physics.data.qpos, stepped.physics.data.qvel)
+    np.testing.assert_array_equal(frame, fresh.render_pixels(64, 64))
+    stepped.close()
+    fresh.close()

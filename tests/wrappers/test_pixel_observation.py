@@ -259,7 +259,7 @@ def test_render_keeps_full_quality_next_to_fast_observations():
 
 # One pixel id per task class of the registry table (variants differ only in kwargs).
 ONE_ID_PER_TASK_CLASS = list(
-    {row.entry_point: pixel_entry(row).id for row in reversed(ENV_TABLE)}.values()
+    {row.entry_point: pixel_entry(row).id for row in reversed(ENV_TABLE) if row.pixels}.values()
 )
 
 

@@ -20,16 +20,22 @@ from ddpg_envs.registry import (
 from ddpg_envs.wrappers import PAPER_REPEAT, unstack_frames
 
 
-def test_every_row_has_exactly_one_registered_pixel_id():
-    assert len(pixel_entries()) == len(ENV_TABLE)
+def test_every_row_with_pixels_has_exactly_one_registered_pixel_id():
+    with_pixels = [row for row in ENV_TABLE if row.pixels]
+    assert len(pixel_entries()) == len(with_pixels)
     for row in ENV_TABLE:
         name, version = row.name.rsplit("-v", 1)
         pixel_id = f"ddpg_envs/{name}Pixels-v{version}"
+        if not row.pixels:
+            # goal-conditioned rows: an image would hide the goal that HER relabels
+            assert pixel_id not in gym.registry
+            assert "desired_goal" in gym.make(row.id).observation_space.spaces
+            continue
         spec = gym.spec(pixel_id)
         assert spec.entry_point == PIXEL_ENTRY_POINT
         assert spec.kwargs == {"env_id": row.id}
         assert spec.max_episode_steps == math.ceil(row.max_episode_steps / PAPER_REPEAT)
-    assert len(set(pixel_env_ids())) == len(ENV_TABLE)
+    assert len(set(pixel_env_ids())) == len(with_pixels)
     assert not set(pixel_env_ids()) & set(ddpg_envs.env_ids())
 
 

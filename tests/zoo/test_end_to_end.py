@@ -174,3 +174,23 @@ def test_optimize_runs_a_trial(tmp_path: Path) -> None:
     ).stdout  # fmt: skip
     assert "Number of finished trials:  1" in out
     assert "critic_learning_rate" in out  # the ddpg_paper sampler's parameters were tried
+
+
+def test_resume_from_a_checkpoint_keeps_the_normalization_statistics(tmp_path: Path) -> None:
+    # ppo.yml normalizes observations; a killed run has no end-of-run vecnormalize.pkl, so the
+    # statistics must come with the checkpoint or the resumed policy sees other inputs.
+    logs = tmp_path / "logs"
+    common = (
+        "--algo", "ppo", "--env", ENV, "-f", str(logs), "--eval-freq", "-1", *ONE_THREAD,
+        "-params", "n_steps:64", "batch_size:32", "n_epochs:1",
+    )  # fmt: skip
+    zoo("train", *common, "-n", "128", "--save-freq", "64", "--seed", "0")
+    first = logs / "ppo" / f"{ENV_NAME}_1"
+    stats = first / "rl_model_vecnormalize_128_steps.pkl"
+    assert stats.is_file()
+    out = zoo("train", *common, "-n", "192", "-i", str(first / "rl_model_128_steps.zip")).stdout
+    assert "Loading the checkpoint's VecNormalize statistics" in out
+    assert "Resuming at step 128: 64 of 192 steps left" in out
+    resumed = load_from_pkl(logs / "ppo" / f"{ENV_NAME}_2" / ENV_NAME / "vecnormalize.pkl")
+    # continued from the checkpoint's 128 observations (+ the first reset), not from scratch
+    assert resumed.obs_rms.count > 128 + 64
