@@ -220,7 +220,8 @@ class PaperPolicy(TD3Policy):
     :param critic_action_layer: critic hidden layers before the action input (default: low-dim 1,
         pixels 0)
     :param final_layer_init: bound of the output layers' uniform init (default: 3e-3, pixels 3e-4)
-    :param features_extractor_class: input network; receives ``batch_norm`` as keyword argument
+    :param features_extractor_class: input network (default: the class's
+        ``default_features_extractor_class``); receives ``batch_norm`` as keyword argument
     :param features_extractor_kwargs: its other keyword arguments
     :param normalize_images: divide images by 255
     :param optimizer_class: optimizer (default Adam)
@@ -238,6 +239,7 @@ class PaperPolicy(TD3Policy):
     default_net_arch: tuple[int, ...] = paper.HIDDEN_SIZES
     default_critic_action_layer: int = paper.CRITIC_ACTION_LAYER
     default_final_layer_init: float = paper.FINAL_LAYER_INIT
+    default_features_extractor_class: type[BaseFeaturesExtractor] = PaperMlpExtractor
 
     def __init__(
         self,
@@ -250,7 +252,7 @@ class PaperPolicy(TD3Policy):
         critic_weight_decay: float = paper.CRITIC_WEIGHT_DECAY,
         critic_action_layer: int | None = None,
         final_layer_init: float | None = None,
-        features_extractor_class: type[BaseFeaturesExtractor] = PaperMlpExtractor,
+        features_extractor_class: type[BaseFeaturesExtractor] | None = None,
         features_extractor_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
@@ -276,6 +278,8 @@ class PaperPolicy(TD3Policy):
         if critic_weight_decay < 0:
             raise ValueError(f"critic_weight_decay must be >= 0, got {critic_weight_decay}")
         # TD3Policy.__init__ builds its own networks; the shared part lives in BasePolicy.
+        if features_extractor_class is None:
+            features_extractor_class = self.default_features_extractor_class
         BasePolicy.__init__(
             self,
             observation_space,
@@ -427,41 +431,4 @@ class PaperCnnPolicy(PaperPolicy):
     default_net_arch = paper.PIXEL_HIDDEN_SIZES
     default_critic_action_layer = paper.PIXEL_CRITIC_ACTION_LAYER
     default_final_layer_init = paper.PIXEL_FINAL_LAYER_INIT
-
-    def __init__(
-        self,
-        observation_space: spaces.Space,
-        action_space: spaces.Box,
-        lr_schedule: Schedule,
-        net_arch: list[int] | dict[str, list[int]] | None = None,
-        activation_fn: type[nn.Module] = nn.ReLU,
-        batch_norm: bool = True,
-        critic_weight_decay: float = paper.CRITIC_WEIGHT_DECAY,
-        critic_action_layer: int | None = None,
-        final_layer_init: float | None = None,
-        features_extractor_class: type[BaseFeaturesExtractor] = PaperCnnExtractor,
-        features_extractor_kwargs: dict[str, Any] | None = None,
-        normalize_images: bool = True,
-        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
-        optimizer_kwargs: dict[str, Any] | None = None,
-        n_critics: int = 1,
-        share_features_extractor: bool = False,
-    ) -> None:
-        super().__init__(
-            observation_space,
-            action_space,
-            lr_schedule,
-            net_arch=net_arch,
-            activation_fn=activation_fn,
-            batch_norm=batch_norm,
-            critic_weight_decay=critic_weight_decay,
-            critic_action_layer=critic_action_layer,
-            final_layer_init=final_layer_init,
-            features_extractor_class=features_extractor_class,
-            features_extractor_kwargs=features_extractor_kwargs,
-            normalize_images=normalize_images,
-            optimizer_class=optimizer_class,
-            optimizer_kwargs=optimizer_kwargs,
-            n_critics=n_critics,
-            share_features_extractor=share_features_extractor,
-        )
+    default_features_extractor_class = PaperCnnExtractor
