@@ -6,6 +6,7 @@ import numpy as np
 
 from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.arm_reacher import ArmReacherEnv
+from ddpg_envs.scripted.kinematics import damped_least_squares
 
 
 class ArmReacherTrackingController:
@@ -46,7 +47,7 @@ class ArmReacherTrackingController:
         wanted = goal_velocity + self.gain * (goal - hand)
         mujoco.mj_jacSite(model, data, self._jacp, None, self.hand)
         jac = self._jacp
-        joint_velocity = jac.T @ np.linalg.solve(jac @ jac.T + self.damping**2 * np.eye(3), wanted)
+        joint_velocity = damped_least_squares(jac, wanted, self.damping)
         mujoco.mj_fullM(model, data, self._full)
         inertia = np.diag(self._full)
         torque = self.velocity_gain * inertia * (joint_velocity - data.qvel)

@@ -8,9 +8,11 @@ import numpy as np
 
 from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.gripper import CONTROL_TIMESTEP, GripperEnv
+from ddpg_envs.scripted.kinematics import damped_least_squares
 
 OPEN, CLOSE = -1.0, 1.0
 HAND_DOWN = math.pi / 2  # the sum of the arm angles with the hand pointing at the floor
+TASK_DAMPING = 0.01  # m (and rad): regularizes the task-space inverse near singular poses
 APPROACH_HEIGHT = 0.15  # m above the box's centre, before descending onto it
 GRASP_HEIGHT = (
     0.015  # m: the grasp site this far above the box centre keeps the fingertips off the floor
@@ -105,8 +107,7 @@ class GripperGraspController:
         task_error = np.array([error[0], error[1], HAND_DOWN - angle])
         task_velocity = self._task_jac @ data.qvel[:3]
         wanted = self.stiffness * task_error - self.damping * task_velocity  # accelerations
-        jac = self._task_jac
-        accel = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(3), wanted)
+        accel = damped_least_squares(self._task_jac, wanted, TASK_DAMPING)
         mujoco.mj_fullM(model, data, self._inertia)
         torque = self._inertia[:3, :3] @ accel + data.qfrc_bias[:3]
         action = np.empty(5, dtype=np.float32)

@@ -6,6 +6,7 @@ import numpy as np
 
 from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.reacher import JOINTS, ReacherEnv
+from ddpg_envs.scripted.kinematics import damped_least_squares
 
 
 class ReacherJacobianController:
@@ -60,9 +61,7 @@ class ReacherJacobianController:
         to_target, velocity = observation[6:8], observation[8:11]
         angles = np.arctan2(sin, cos)
         jac = self.jacobian(angles)
-        wanted = jac.T @ np.linalg.solve(
-            jac @ jac.T + self.damping**2 * np.eye(2), self.gain * to_target
-        )
+        wanted = damped_least_squares(jac, self.gain * to_target, self.damping)
         # Null-space motion toward a straight elbow and wrist keeps them off their limits, where
         # the arm would otherwise fold up and stall; it does not move the fingertip.
         projector = np.eye(3) - np.linalg.pinv(jac) @ jac
