@@ -144,6 +144,14 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "sb3_values_paper_actor_lr": _variant(**{**SB3_VALUES, "actor_learning_rate": 1e-4}),
     "sb3_values_paper_batch": _variant(**{**SB3_VALUES, "batch_size": 64}),
     "sb3_values_paper_noise": _variant(**{**SB3_VALUES, "action_noise": "paper"}),
+    # From PaperDDPG's defaults (the recipe as fixed: rllab's 10k policy warm-up, targets on
+    # their own batch statistics, no L2), one stated value departed at a time: which of them
+    # keeps the balance task from 900 within 100k steps.
+    "defaults": {},
+    "defaults_tau_0.005": dict(tau=0.005),
+    "defaults_no_bn": dict(policy_kwargs=dict(batch_norm=False)),
+    "defaults_actor_lr_1e-3": dict(actor_learning_rate=1e-3),
+    "defaults_batch_256": dict(batch_size=256),
 }
 
 
