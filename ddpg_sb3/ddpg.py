@@ -12,6 +12,8 @@ What it changes in SB3's ``DDPG`` (the project SPEC's section 6 lists the traps)
   step (the actor loss runs the critic with batch statistics but without updating them); the
   target networks normalize the next states with their own batch statistics
   (``target_batch_norm``, below);
+- ``critic_max_grad_norm``: clips the critic's gradient norm before its Adam step (not in the
+  paper, whose default None keeps it off; the 20-arm Reacher recipe of seed 004 clips at 1);
 - ``target_network=False``: the paper's ``cntrl`` ablation (replay and batch norm, no target
   network): the TD target uses the online networks, normalizing the next states as the targets
   would (``target_batch_norm``), without gradients and without updating their statistics;
@@ -156,6 +158,9 @@ class PaperDDPG(DDPG):
         as rllab does); either way its statistics are not updated there
     :param reward_scale: factor on the rewards in the TD target (rllab's ``scale_reward``; the
         critic then estimates scaled returns); 1 is the paper's unscaled reward
+    :param critic_max_grad_norm: clip the critic's gradients to this total L2 norm before each
+        of its optimizer steps (``torch.nn.utils.clip_grad_norm_``, in both update paths);
+        None (default) is the paper's unclipped update
     :param flush_denormal: flush denormal floats (< 1.2e-38) to zero during updates, for speed.
         ``torch.set_flush_denormal`` is process-wide and torch offers no way to read it back, so
         it stays on after the first update; False leaves torch's default alone.
@@ -203,6 +208,7 @@ class PaperDDPG(DDPG):
         actor_loss_batch_norm: str = paper.ACTOR_LOSS_BATCH_NORM,
         warmup: str = paper.WARMUP,
         reward_scale: float = 1.0,
+        critic_max_grad_norm: float | None = None,
         flush_denormal: bool = True,
         fast_update: bool | None = None,
         tensorboard_log: str | None = None,
@@ -229,6 +235,10 @@ class PaperDDPG(DDPG):
         policy_kwargs = {**RECIPES[recipe]["policy_kwargs"], **(policy_kwargs or {})}
         if not reward_scale > 0:
             raise ValueError(f"reward_scale must be > 0, got {reward_scale}")
+        if critic_max_grad_norm is not None and not critic_max_grad_norm > 0:
+            raise ValueError(
+                f"critic_max_grad_norm must be > 0 or None, got {critic_max_grad_norm}"
+            )
         super().__init__(
             policy=policy,
             env=env,  # type: ignore[arg-type]
@@ -263,6 +273,7 @@ class PaperDDPG(DDPG):
         )
         self.warmup = _choice("warmup", warmup, WARMUP)
         self.reward_scale = reward_scale
+        self.critic_max_grad_norm = critic_max_grad_norm
         self.flush_denormal = flush_denormal
         self.fast_update = fast_update
         # Pixel defaults (on load without an env the saved values replace these).
@@ -507,6 +518,8 @@ class PaperDDPG(DDPG):
             critic_loss = F.mse_loss(critic.q1_forward(data.observations, data.actions), target_q)
             critic.optimizer.zero_grad(set_to_none=True)
             critic_loss.backward()
+            if self.critic_max_grad_norm is not None:
+                th.nn.utils.clip_grad_norm_(critic.parameters(), self.critic_max_grad_norm)
             critic.optimizer.step()
 
             # Actor step: the only pass that updates the actor's running statistics.

@@ -300,6 +300,7 @@ class MultiSeedDDPG:
             "target_network",
             "target_batch_norm",
             "actor_loss_batch_norm",
+            "critic_max_grad_norm",
             "warmup",
             "buffer_size",
             "flush_denormal",

@@ -356,6 +356,25 @@ def adam_groups(optimizer: th.optim.Optimizer, params: Sequence[th.Tensor]) -> l
     return groups
 
 
+def clip_grad_norm(grads: Sequence[th.Tensor], max_norm: float, stacked: bool) -> None:
+    """Scales ``grads`` in place to a total L2 norm of at most ``max_norm``, as
+    ``torch.nn.utils.clip_grad_norm_`` scales a network's ``.grad`` (the same calls: bitwise
+    the same result for one agent). Stacked gradients (a leading K dimension) are clipped per
+    agent, each by the norm of its own slices."""
+    grads = list(grads)
+    if not grads:
+        return
+    if not stacked:
+        total = th.nn.utils.get_total_norm(grads)
+        th._foreach_mul_(grads, th.clamp(max_norm / (total + 1e-6), max=1.0))
+        return
+    k = grads[0].shape[0]
+    norms = th.stack([g.reshape(k, -1).norm(dim=1) for g in grads])  # (n_params, K)
+    coefs = th.clamp(max_norm / (norms.norm(dim=0) + 1e-6), max=1.0)  # one per agent
+    for g in grads:
+        g.mul_(coefs.view(k, *([1] * (g.dim() - 1))))
+
+
 @dataclasses.dataclass
 class UpdateSettings:
     """The options of ``PaperDDPG.train()`` that the update honours, with the same meaning."""
@@ -366,6 +385,7 @@ class UpdateSettings:
     target_network: bool
     target_batch_norm: str
     actor_loss_batch_norm: str
+    critic_max_grad_norm: float | None = None
 
     @classmethod
     def of(cls, model: Any) -> UpdateSettings:
@@ -376,6 +396,7 @@ class UpdateSettings:
             target_network=model.target_network,
             target_batch_norm=model.target_batch_norm,
             actor_loss_batch_norm=model.actor_loss_batch_norm,
+            critic_max_grad_norm=model.critic_max_grad_norm,
         )
 
 
@@ -492,6 +513,8 @@ class StackedUpdate:
             critic_losses = F.mse_loss(q, target_q)
         grads = th.autograd.grad(self._total(critic_losses), self.critic.params)
         with th.no_grad():
+            if s.critic_max_grad_norm is not None:
+                clip_grad_norm(grads, s.critic_max_grad_norm, stacked)
             for group in critic_optim:
                 group.step(grads)
 

@@ -26,6 +26,7 @@ OPTIONS = [
     dict(policy_kwargs=dict(critic_weight_decay=1e-2, critic_weight_decay_params="all")),
     dict(policy_kwargs=dict(batch_norm_momentum=0.01, net_arch=[32, 16])),
     dict(train_freq=2, gradient_steps=3, actor_learning_rate="lin_1e-4"),
+    dict(critic_max_grad_norm=1.0),
 ]
 
 
