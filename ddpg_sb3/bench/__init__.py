@@ -15,7 +15,8 @@ In Python::
 Modules: :mod:`~ddpg_sb3.bench.spec` (the spec format and its checks),
 :mod:`~ddpg_sb3.bench.runner` (one run: training, evaluation, checkpoints, resume),
 :mod:`~ddpg_sb3.bench.store` (the files of a run folder), :mod:`~ddpg_sb3.bench.engine` (Ray),
-:mod:`~ddpg_sb3.bench.baselines` (random policy, planner), :mod:`~ddpg_sb3.bench.results`,
+:mod:`~ddpg_sb3.bench.baselines` (random policy, planner), :mod:`~ddpg_sb3.bench.episodes`
+(training-episode logs, "solved" marks), :mod:`~ddpg_sb3.bench.results`,
 :mod:`~ddpg_sb3.bench.aggregate` and :mod:`~ddpg_sb3.bench.report` (the report).
 """
 

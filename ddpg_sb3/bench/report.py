@@ -10,7 +10,11 @@ Into ``RUNS_DIR/report/`` (or ``--out``):
   (mean over seeds, 95% bootstrap band over seeds), random policy and reference as lines;
 - ``profiles.png``: the performance profiles;
 - ``evaluations.csv``: every evaluation of every run (algo, env, seed, step, return, ...), and
-  ``scores.csv``: the final score of every run, for anyone to re-plot.
+  ``scores.csv``: the final score of every run, for anyone to re-plot;
+- for runs with the spec's ``episode_log``: a section on the training episodes (each one's
+  score averaged over the run's envs), with the episodes until solved where the env defines
+  "solved" (:data:`ddpg_sb3.bench.episodes.SOLVED`: the 20-arm Reacher's 100-episode average
+  of +30), ``curves/episodes-<env>.png`` and ``episodes.csv`` (every logged episode).
 
 Per run, the *final score* is the normalized mean return of its last evaluation (at its budget
 when finished). Per task, "av" is the mean of the final scores over seeds and "best" the best
@@ -30,12 +34,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ddpg_sb3.bench import episodes as episode_scores
 from ddpg_sb3.bench.aggregate import aggregate_table, mean_band, performance_profiles
 from ddpg_sb3.bench.results import (
     BEST_RUN,
     PLANNER,
     Normalizer,
     final_scores,
+    load_episodes,
     load_runs,
     normalizer,
     paper_task,
@@ -302,6 +308,109 @@ def normalization_lines(normalize: Normalizer) -> list[str]:
     return [*lines, ""]
 
 
+def plot_episodes(episodes: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
+    """One PNG per env: each run's training-episode scores and their moving average, with the
+    solved score as a line where the env has one."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for env_id, env_rows in episodes.groupby("env"):
+        summary = episode_scores.summary([], str(env_id))
+        rule, window = summary["rule"], summary["window"]
+        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+        for index, ((algo, seed), rows) in enumerate(env_rows.groupby(["algo", "seed"])):
+            color = f"C{index}"
+            scores = rows["score"].to_numpy(dtype=float)
+            ax.plot(rows["episode"], scores, color=color, alpha=0.3, lw=0.8)
+            average = episode_scores.moving_average(scores, window)
+            if len(average):
+                episodes_axis = rows["episode"].to_numpy()[window - 1 :]
+                ax.plot(episodes_axis, average, color=color, label=f"{algo} seed {seed}")
+            else:
+                ax.plot([], [], color=color, label=f"{algo} seed {seed}")
+        if rule is not None:
+            ax.axhline(rule.score, color="black", ls="--", lw=0.8, label=f"solved: {rule.score:g}")
+        ax.set_xlabel("training episode")
+        ax.set_ylabel(f"score (thin), {window}-episode average (thick)")
+        ax.set_title(f"{_short(str(env_id))}: training episodes")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        fig.tight_layout()
+        path = out_dir / f"episodes-{str(env_id).replace('/', '-')}.png"
+        fig.savefig(path)
+        plt.close(fig)
+        paths[str(env_id)] = path
+    return paths
+
+
+def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> list[str]:
+    """The training-episode section: per run, the episodes logged, the last and best moving
+    average and, where the env defines "solved", the episodes until solved."""
+    if episodes.empty:
+        return []
+    finished = {(r.algo, r.env, r.seed): bool(r.finished) for r in runs.itertuples()}
+    lines = [
+        "## Training episodes",
+        "",
+        "Runs of a spec with `episode_log: true` log every training episode (exploration noise "
+        "included, as the benchmarks that score training episodes measure): its score is the "
+        "return averaged over the run's vectorized envs (the 20 arms of the 20-arm Reacher). "
+        "*last* and *best average*: the moving average over the last *window* episodes, at "
+        "the end and at its best. Raw data: [`episodes.csv`](episodes.csv).",
+        "",
+    ]
+    for env_id in sorted(episodes["env"].unique()):
+        rule = episode_scores.solved_rule(str(env_id))
+        if rule is not None:
+            lines += [
+                f"**{_short(str(env_id))}** is solved at the first episode count at which the "
+                f"{rule.window}-episode moving average of the scores (each averaged over the "
+                f"envs first) reaches {rule.score:g} ({rule.source}).",
+                "",
+            ]
+    body = []
+    plots = plot_episodes(episodes, out / "curves")
+    for (env_id, algo, seed), rows in episodes.groupby(["env", "algo", "seed"]):
+        scores = rows.sort_values("episode")["score"].to_numpy(dtype=float)
+        summary = episode_scores.summary(scores, str(env_id))
+        if summary["rule"] is None:
+            solved = ""
+        elif summary["solved_at"] is not None:
+            solved = f"**{summary['solved_at']}**"
+        else:
+            still = "" if finished.get((algo, env_id, seed), False) else " (still running)"
+            solved = f"not solved within {summary['episodes']} episodes{still}"
+        body.append(
+            [
+                _short(str(env_id)),
+                str(algo),
+                str(seed),
+                str(summary["episodes"]),
+                f"{int(rows['envs'].iloc[-1])}",
+                f"{scores[-1]:.2f}",
+                str(summary["window"]),
+                _num(summary["last_average"], 2),
+                _num(summary["best_average"], 2),
+                solved,
+            ]
+        )
+    header = [
+        "env",
+        "algorithm",
+        "seed",
+        "episodes",
+        "envs",
+        "last score",
+        "window",
+        "last average",
+        "best average",
+        "episodes until solved",
+    ]
+    lines += [*_table(header, body), ""]
+    for env_id, path in sorted(plots.items()):
+        lines += [f"![{_short(env_id)} training episodes]({path.relative_to(out)})", ""]
+    return lines
+
+
 def write_report(
     runs_dir: str | Path,
     out_dir: str | Path | None = None,
@@ -355,6 +464,10 @@ def write_report(
     lines += other_tasks_lines(scores)
     lines += returns_lines(scores, normalize)
     lines += aggregate_lines(scores, out, reps)
+    episodes = load_episodes(runs_dir)
+    if not episodes.empty:
+        episodes.to_csv(out / "episodes.csv", index=False)
+    lines += episodes_lines(episodes, runs, out)
     lines += ["## Learning curves", ""]
     lines += [
         "Mean evaluation return over seeds with a 95% bootstrap band (over seeds), up to the "

@@ -16,6 +16,7 @@ import pandas as pd
 
 from ddpg_envs import registry
 from ddpg_sb3.bench.baselines import planner_returns, random_baselines
+from ddpg_sb3.bench.episodes import EPISODE_COLUMNS
 from ddpg_sb3.bench.store import CSV_COLUMNS, RunStore
 
 PLANNER, BEST_RUN = "iLQG planner", "best run here"
@@ -49,6 +50,28 @@ def load_runs(runs_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     )
     evaluations = evaluations.sort_values(["env", "algo", "seed", "step"], ignore_index=True)
     return evaluations, pd.DataFrame(runs)
+
+
+def load_episodes(runs_dir: str | Path) -> pd.DataFrame:
+    """The training episodes of every run folder with an ``episodes.csv`` (spec key
+    ``episode_log``): one row per episode, its run's algorithm, env and seed first."""
+    frames = []
+    for run_json in sorted(Path(runs_dir).glob("*/*/seed_*/run.json")):
+        store = RunStore(run_json.parent)
+        rows = store.episodes()
+        if not rows:
+            continue
+        config = store.config()["config"]  # type: ignore[index]
+        frame = pd.DataFrame(rows, columns=list(EPISODE_COLUMNS))
+        frame.insert(0, "seed", config["seed"])
+        frame.insert(0, "env", config["env_id"])
+        frame.insert(0, "algo", config["name"])
+        frames.append(frame)
+    columns = ["algo", "env", "seed", *EPISODE_COLUMNS]
+    if not frames:
+        return pd.DataFrame(columns=columns)
+    episodes = pd.concat(frames, ignore_index=True)
+    return episodes.sort_values(["env", "algo", "seed", "episode"], ignore_index=True)
 
 
 @dataclasses.dataclass(frozen=True)

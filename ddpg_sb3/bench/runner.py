@@ -19,6 +19,12 @@ Evaluation and checkpoints (:class:`BenchCallback`). Both happen between two rol
   It holds the model, the replay buffer, the ``VecNormalize`` statistics, and the random
   states (Python, NumPy, torch, the action space, each env). Then the training envs are reset.
 
+Training episodes (spec key ``episode_log``): each finished training episode, averaged over
+the vectorized envs, is appended to ``episodes.csv`` as it happens
+(:class:`~ddpg_sb3.bench.episodes.EpisodeLog`); the log's counters and the episodes some envs
+have finished but not all go into each checkpoint, and a resume drops the rows written after
+it, as it does with the evaluations.
+
 Resume: the model, buffer and statistics are loaded by rl_zoo3 (``-i``), the random states are
 restored, and learning continues the step counter; SB3 resets the envs at the start of
 ``learn``. The uninterrupted run resets them at the same point (that is why a checkpoint
@@ -53,6 +59,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.save_util import load_from_pkl, save_to_pkl
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
+from ddpg_sb3.bench.episodes import EpisodeLog
 from ddpg_sb3.bench.spec import RunConfig
 from ddpg_sb3.bench.store import Checkpoint, RunStore, command_line
 from ddpg_sb3.zoo.algos import register
@@ -129,6 +136,7 @@ class BenchCallback(BaseCallback):
         next_eval: the first step to evaluate at (0 for a new run).
         wall_offset: seconds this run already trained before this attempt.
         max_defer: how many steps a checkpoint may wait for an episode boundary.
+        episode_log: the training-episode log (spec key ``episode_log``), or None.
     """
 
     def __init__(
@@ -139,8 +147,10 @@ class BenchCallback(BaseCallback):
         next_eval: int,
         wall_offset: float,
         max_defer: int,
+        episode_log: EpisodeLog | None = None,
     ) -> None:
         super().__init__()
+        self.episode_log = episode_log
         self.run, self.store, self.eval_env = run, store, eval_env
         self.next_eval = next_eval
         self.last_eval: int | None = None
@@ -161,6 +171,10 @@ class BenchCallback(BaseCallback):
 
     def _on_step(self) -> bool:
         self.at_boundary = bool(np.all(self.locals["dones"]))
+        if self.episode_log is not None and np.any(self.locals["dones"]):
+            for row in self.episode_log.add_infos(self.locals["infos"]):
+                row.update(step=self.num_timesteps, wall_time_s=round(self.wall_time(), 2))
+                self.store.append_episode(row)
         now = time.perf_counter()
         if now - self.last_report[0] >= PROGRESS_EVERY_S:
             self.steps_per_s = (self.num_timesteps - self.last_report[1]) / (
@@ -230,6 +244,7 @@ class BenchCallback(BaseCallback):
                     "random": random_state,
                     "wall_time_s": self.wall_time(),
                     "next_eval": self.next_eval,
+                    "episode_log": self.episode_log.state() if self.episode_log else None,
                 },
             )
         if reset_envs:
@@ -318,6 +333,13 @@ def train(run: RunConfig, store: RunStore, log: Callable[[str], None] = print) -
             f"{run.key}: {len(dropped)} evaluation(s) after the last checkpoint "
             f"(steps {[r['step'] for r in dropped]}) are redone by this resume"
         )
+    if run.episode_log:
+        dropped = store.keep_episodes_until(checkpoint.step if checkpoint else -1)
+        if dropped:
+            log(
+                f"{run.key}: {len(dropped)} training episode(s) after the last checkpoint "
+                f"(episodes {dropped[0]['episode']} to {dropped[-1]['episode']}) are redone"
+            )
     store.append_attempt({"from_step": checkpoint.step if checkpoint else 0})
 
     manager = _manager(run, store, checkpoint)
@@ -328,6 +350,11 @@ def train(run: RunConfig, store: RunStore, log: Callable[[str], None] = print) -
         saved = load_from_pkl(checkpoint.state)
         restore_random_state(model, saved["random"])
         log(f"{run.key}: resuming at step {model.num_timesteps} of {run.budget}")
+    episode_log = None
+    if run.episode_log:
+        if checkpoint is not None and saved.get("episode_log") is None:
+            raise RuntimeError(f"{checkpoint.folder} has no episode log to continue")
+        episode_log = EpisodeLog(model.n_envs, saved.get("episode_log"))
     callback = BenchCallback(
         run,
         store,
@@ -335,6 +362,7 @@ def train(run: RunConfig, store: RunStore, log: Callable[[str], None] = print) -
         next_eval=saved["next_eval"],
         wall_offset=saved["wall_time_s"],
         max_defer=_max_defer(run, manager.n_envs, model),
+        episode_log=episode_log,
     )
     start = time.perf_counter()
     start_step = model.num_timesteps

@@ -19,12 +19,18 @@ A spec (``benchmarks/specs/*.yml``)::
     budget: {default: 50000, ddpg_envs/CartpoleSwingup-v0: 100000}   # or one number
     eval: {every: 5000, episodes: 5}
     baselines: {episodes: 100}       # uniform-random policy, per env
+    episode_log: false               # true: each run logs its training episodes (episodes.csv)
 
 An algorithm entry takes its hyper-parameters from ``config`` (default
 ``zoo_configs/<algo>.yml`` of this repository; relative paths are relative to the current
 directory, as rl_zoo3's ``-conf``), entry ``<env id>``, then ``overrides``, then
 ``env_overrides[<env id>]``, merged key by key (mappings such as ``policy_kwargs`` recursively).
-The config's ``n_timesteps`` is replaced by the spec's budget.
+The config's ``n_timesteps`` is replaced by the spec's budget, which counts env steps over all
+of a run's envs (SB3's ``num_timesteps``: one step of ``n_envs: 20`` vectorized envs is 20).
+
+``episode_log: true`` makes every run of the spec write one row per training episode
+(``episodes.csv``: the score averaged over its vectorized envs, :mod:`ddpg_sb3.bench.episodes`),
+and the report adds the episodes until solved for the envs that define "solved".
 
 Every problem is reported at once, each naming the file, the entry and the key; the config
 entries and the merged overrides are checked with :mod:`ddpg_sb3.zoo.validation`, the checks
@@ -64,6 +70,7 @@ TOP_KEYS = {
     "baselines",
     "device",
     "max_retries",
+    "episode_log",
 }
 ALGO_KEYS = {"algo", "config", "overrides", "env_overrides"}
 EVAL_KEYS = set(DEFAULT_EVAL)
@@ -98,6 +105,10 @@ class SpecError(ValueError):
         super().__init__(f"invalid benchmark spec ({len(problems)} problem(s)):\n{lines}")
 
 
+# Identity keys that run folders written before they existed lack, with the value they had.
+IDENTITY_DEFAULTS: dict[str, Any] = {"episode_log": False}
+
+
 @dataclasses.dataclass(frozen=True)
 class RunConfig:
     """Everything one run (algorithm x env x seed) needs; picklable, so that Ray can ship it.
@@ -116,6 +127,7 @@ class RunConfig:
     hyperparams: dict[str, Any]
     config_file: str
     device: str = "cpu"
+    episode_log: bool = False
 
     @property
     def env_name(self) -> str:
@@ -134,7 +146,8 @@ class RunConfig:
         return 10_000 + self.seed
 
     def identity(self) -> dict[str, Any]:
-        """What must not change for a run folder to be resumed (the budget may grow)."""
+        """What must not change for a run folder to be resumed (the budget may grow); an
+        episode log turned on half-way would number its episodes from the resume."""
         return {
             "name": self.name,
             "algo": self.algo,
@@ -143,15 +156,18 @@ class RunConfig:
             "eval_every": self.eval_every,
             "eval_episodes": self.eval_episodes,
             "hyperparams": self.hyperparams,
+            "episode_log": self.episode_log,
         }
 
     def differences(self, record: Mapping[str, Any]) -> list[str]:
         """How a run folder's recorded configuration differs from this one, in the keys that
-        must not change (empty when the folder can be resumed with this configuration)."""
+        must not change (empty when the folder can be resumed with this configuration). Keys
+        newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`)."""
         return [
-            f"{key}: {record.get(key)!r} in the folder, {value!r} in the spec"
+            f"{key}: {record.get(key, IDENTITY_DEFAULTS.get(key))!r} in the folder, {value!r} "
+            "in the spec"
             for key, value in self.identity().items()
-            if record.get(key) != value
+            if record.get(key, IDENTITY_DEFAULTS.get(key)) != value
         ]
 
     def record(self) -> dict[str, Any]:
@@ -434,6 +450,10 @@ class _Checker:
         max_retries = data.get("max_retries", 2)
         if not _is_int(max_retries) or max_retries < 0:
             self.problem("-", "max_retries", f"must be an integer >= 0, got {max_retries!r}")
+        episode_log = data.get("episode_log", False)
+        if not isinstance(episode_log, bool):
+            self.problem("-", "episode_log", f"must be true or false, got {episode_log!r}")
+            episode_log = False
 
         algorithms = data.get("algorithms", {})
         if isinstance(algorithms, list):
@@ -471,6 +491,7 @@ class _Checker:
                             hyperparams=hyperparams,
                             config_file=str(config_path),
                             device=device if isinstance(device, str) else "cpu",
+                            episode_log=episode_log,
                         )
                     )
         # Env by env, seed by seed, every algorithm side by side: a sweep stopped half-way

@@ -6,6 +6,8 @@ since the last checkpoint and never corrupts what was written before.
         attempts.jsonl      one line per start or resume (time, host, command, from which step)
         zoo_config.yml      the merged zoo entry rl_zoo3 reads for this run
         evaluations.csv     one row per evaluation, appended (and flushed) as it happens
+        episodes.csv        with the spec's ``episode_log``: one row per training episode
+                            (``ddpg_sb3.bench.episodes``), appended (and flushed) likewise
         checkpoints/        latest.json -> step_<N>/ (model, replay buffer, VecNormalize,
                             random states); only the latest is kept
         progress.json       steps, steps/s (rewritten every few seconds while running)
@@ -16,8 +18,8 @@ since the last checkpoint and never corrupts what was written before.
 
 Atomic writes: a file is written beside its destination and renamed over it (``os.replace``),
 a checkpoint is a folder written under a temporary name and renamed, and ``latest.json``
-(itself replaced atomically) is what names the current checkpoint. The CSV is only appended to;
-a row cut by a kill has no line end and is ignored when read.
+(itself replaced atomically) is what names the current checkpoint. The CSVs are only appended
+to; a row cut by a kill has no line end and is ignored when read.
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from ddpg_sb3.bench.episodes import EPISODE_COLUMNS
 
 REPO = Path(__file__).resolve().parents[2]
 CSV_COLUMNS = (
@@ -86,6 +90,49 @@ def write_json(path: Path, data: Any) -> None:
 
 def read_json(path: Path) -> Any:
     return json.loads(path.read_text()) if path.is_file() else None
+
+
+def read_csv_rows(path: Path) -> list[dict[str, str]]:
+    """The complete rows of an appended CSV file (a last row cut by a kill is left out)."""
+    if not path.is_file():
+        return []
+    text = path.read_text()
+    if text and not text.endswith("\n"):
+        text = text[: text.rfind("\n") + 1]  # the row a kill cut short
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def append_csv_row(path: Path, columns: tuple[str, ...], row: dict[str, Any]) -> None:
+    """Appends one row (and the header to a new file) and forces it to disk."""
+    new = not path.is_file() or path.stat().st_size == 0
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
+    if new:
+        writer.writeheader()
+    writer.writerow({key: row[key] for key in columns})
+    with open(path, "a") as f:
+        f.write(buffer.getvalue())
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def keep_csv_rows_until(
+    path: Path, columns: tuple[str, ...], rows: list[dict[str, Any]], step: int
+) -> list[dict[str, Any]]:
+    """Rewrites the CSV at ``path`` (whose complete rows, read, are ``rows``) with the rows of
+    steps <= ``step`` and returns the rows it removed."""
+    kept = [r for r in rows if r["step"] <= step]
+    on_disk = path.read_text() if path.is_file() else ""
+    complete = on_disk.endswith("\n") or not on_disk
+    if len(kept) == len(rows) and complete:
+        return []
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in kept:
+        writer.writerow({key: row[key] for key in columns})
+    atomic_write_text(path, buffer.getvalue())
+    return [r for r in rows if r["step"] > step]
 
 
 def package_versions() -> dict[str, str | None]:
@@ -161,6 +208,7 @@ class RunStore:
         self.attempts = self.folder / "attempts.jsonl"
         self.zoo_config = self.folder / "zoo_config.yml"
         self.csv = self.folder / "evaluations.csv"
+        self.episodes_csv = self.folder / "episodes.csv"
         self.checkpoints = self.folder / "checkpoints"
         self.latest = self.checkpoints / "latest.json"
         self.progress_json = self.folder / "progress.json"
@@ -216,13 +264,8 @@ class RunStore:
 
     def evaluations(self) -> list[dict[str, Any]]:
         """The complete rows of ``evaluations.csv`` (a last row cut by a kill is left out)."""
-        if not self.csv.is_file():
-            return []
-        text = self.csv.read_text()
-        if text and not text.endswith("\n"):
-            text = text[: text.rfind("\n") + 1]  # the row a kill cut short
         rows = []
-        for row in csv.DictReader(io.StringIO(text)):
+        for row in read_csv_rows(self.csv):
             rows.append(
                 {
                     **row,
@@ -239,33 +282,40 @@ class RunStore:
 
     def append_evaluation(self, row: dict[str, Any]) -> None:
         """Appends one row and forces it to disk (a crash right after loses nothing)."""
-        new = not self.csv.is_file() or self.csv.stat().st_size == 0
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
-        if new:
-            writer.writeheader()
-        writer.writerow({key: row[key] for key in CSV_COLUMNS})
-        with open(self.csv, "a") as f:
-            f.write(buffer.getvalue())
-            f.flush()
-            os.fsync(f.fileno())
+        append_csv_row(self.csv, CSV_COLUMNS, row)
 
     def keep_evaluations_until(self, step: int) -> list[dict[str, Any]]:
         """Rewrites the CSV with the rows of steps <= ``step`` (those a resume from the
         checkpoint at ``step`` does not redo) and returns the rows it removed."""
-        rows = self.evaluations()
-        kept = [r for r in rows if r["step"] <= step]
-        on_disk = self.csv.read_text() if self.csv.is_file() else ""
-        complete = on_disk.endswith("\n") or not on_disk
-        if len(kept) == len(rows) and complete:
-            return []
-        buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
-        writer.writeheader()
-        for row in kept:
-            writer.writerow({key: row[key] for key in CSV_COLUMNS})
-        atomic_write_text(self.csv, buffer.getvalue())
-        return [r for r in rows if r["step"] > step]
+        return keep_csv_rows_until(self.csv, CSV_COLUMNS, self.evaluations(), step)
+
+    # Training episodes (episode_log) ---------------------------------------------------------
+
+    def episodes(self) -> list[dict[str, Any]]:
+        """The complete rows of ``episodes.csv`` (empty without ``episode_log``)."""
+        return [
+            {
+                **row,
+                "episode": int(row["episode"]),
+                "step": int(row["step"]),
+                "score": float(row["score"]),
+                "score_std": float(row["score_std"]),
+                "score_min": float(row["score_min"]),
+                "score_max": float(row["score_max"]),
+                "envs": int(row["envs"]),
+                "length": float(row["length"]),
+                "wall_time_s": float(row["wall_time_s"]),
+            }
+            for row in read_csv_rows(self.episodes_csv)
+        ]
+
+    def append_episode(self, row: dict[str, Any]) -> None:
+        """Appends one training episode's row and forces it to disk."""
+        append_csv_row(self.episodes_csv, EPISODE_COLUMNS, row)
+
+    def keep_episodes_until(self, step: int) -> list[dict[str, Any]]:
+        """As :meth:`keep_evaluations_until`, for ``episodes.csv``."""
+        return keep_csv_rows_until(self.episodes_csv, EPISODE_COLUMNS, self.episodes(), step)
 
     # Checkpoints -------------------------------------------------------------------------------
 

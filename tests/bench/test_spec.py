@@ -7,9 +7,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 
 from ddpg_sb3.bench import SUITES, SpecError, load_spec
 from ddpg_sb3.bench.spec import CONFIG_DIR, deep_merge
+
+REPO = Path(__file__).resolve().parents[2]
 
 
 def problems(path: Path) -> list[str]:
@@ -140,3 +143,51 @@ def test_deep_merge_keeps_nested_keys_and_copies() -> None:
     }
     merged["policy_kwargs"]["net_arch"].append(1)
     assert base["policy_kwargs"]["net_arch"] == [400, 300]
+
+
+def test_arm_reacher_solved_spec_is_valid(capsys: pytest.CaptureFixture[str]) -> None:
+    """The spec of the real run, through the CLI's check (which creates nothing)."""
+    from ddpg_sb3.bench.cli import main
+
+    path = REPO / "benchmarks" / "specs" / "arm_reacher_solved.yml"
+    runs_dir = REPO / "benchmarks" / "results" / "arm_reacher"
+    existed = runs_dir.exists()
+    main(["check", str(path)])
+    assert f"{path}: OK, 2 runs in {runs_dir}" in capsys.readouterr().out
+    assert runs_dir.exists() == existed
+    spec = load_spec(path)
+    assert spec.runs_dir == runs_dir
+    for run in spec.runs:
+        assert run.algo == "ddpg_paper" and run.episode_log
+        assert run.budget == 500 * 1000 * 20  # 500 episodes of 1000 steps of the 20 arms
+        h = run.hyperparams
+        assert (h["n_envs"], h["batch_size"], h["buffer_size"]) == (20, 128, 100_000)
+        assert (h["train_freq"], h["gradient_steps"], h["critic_max_grad_norm"]) == (20, 10, 1.0)
+        assert (h["tau"], h["gamma"]) == (0.001, 0.99)
+        assert h["action_noise"] == {
+            "type": "ornstein-uhlenbeck",
+            "sigma": 0.2,
+            "theta": 0.15,
+            "dt": 1.0,
+        }
+        assert h["policy_kwargs"]["critic_weight_decay"] == 0.0
+    # The paper's recipe for the same id is left as it was.
+    paper = yaml.safe_load((CONFIG_DIR / "ddpg_paper.yml").read_text())["ddpg_envs/ArmReacher-v0"]
+    assert paper["batch_size"] == 64 and "critic_max_grad_norm" not in paper
+
+
+def test_episode_log_is_checked_and_old_folders_resume_without_it(
+    write_yaml: Callable[[str, Any], Path],
+) -> None:
+    base = {"algorithms": {"td3": {}}, "envs": ["ddpg_envs/CartpoleBalance-v0"]}
+    text = "\n".join(problems(write_yaml("bad.yml", {**base, "episode_log": "yes"})))
+    assert "key 'episode_log': must be true or false, got 'yes'" in text
+    (plain,) = load_spec(write_yaml("plain.yml", base)).runs
+    (logged,) = load_spec(write_yaml("logged.yml", {**base, "episode_log": True})).runs
+    assert not plain.episode_log and logged.episode_log
+    # A folder recorded before the key existed had no log: it resumes without one ...
+    old = {k: v for k, v in plain.record().items() if k != "episode_log"}
+    assert plain.differences(old) == []
+    # ... and not with one, which would number its episodes from the resume.
+    (difference,) = logged.differences(old)
+    assert difference.startswith("episode_log: False in the folder, True in the spec")
