@@ -18,6 +18,15 @@ of the deterministic policy, for the recipe with and without the paper's L2 1e-2
 
 Both use the recipe's defaults otherwise, seed 0, one torch thread, and a 100-step warm-up so
 that the first updates are in view.
+
+``batchnorm``: why batch norm slows the balance task. With the recipe's defaults (rllab's 10k
+policy warm-up) on CartpoleBalance-v0, every 10k steps: the eval return; the std of each state
+feature over the replay, against the running std the actor's input batch norm divides it by
+when it acts; and the train/act mismatch: over replayed states, the mean |a| difference between
+the actor as it acts (running statistics, one state at a time) and as the critic's and the
+actor's losses see it (statistics of a minibatch of 64), and the same for Q::
+
+    python benchmarks/recipe_probes.py batchnorm --steps 100000
 """
 
 from __future__ import annotations
@@ -30,8 +39,9 @@ import torch as th
 
 import ddpg_envs
 from ddpg_sb3 import PaperDDPG, paper
+from ddpg_sb3.torch_layers import batch_norm_layers, frozen_batch_norm_stats
 
-PROBE_EVERY = {"targets": 1000, "action": 2500}
+PROBE_EVERY = {"targets": 1000, "action": 2500, "batchnorm": 10_000}
 
 
 def probe_targets(steps: int, weight_decay: float, decay_params: str) -> None:
@@ -98,6 +108,45 @@ def probe_action(steps: int) -> None:
             )
 
 
+def probe_batchnorm(steps: int) -> None:
+    env_id = "ddpg_envs/CartpoleBalance-v0"
+    model = PaperDDPG("PaperMlpPolicy", env_id, seed=0)
+    eval_env = gym.make(env_id)
+    print(
+        "step | eval return | replay std of x, cos, sin, x', theta' | actor's running std | "
+        "mean |a_act - a_batch| | mean |a| | mean |Q_act - Q_batch|"
+    )
+    while model.num_timesteps < steps:
+        model.learn(PROBE_EVERY["batchnorm"], reset_num_timesteps=False)
+        ret, _ = _episode(model, eval_env)
+        size = model.replay_buffer.size()
+        rows = np.random.default_rng(0).choice(size, size=min(size, 4096), replace=False)
+        states = th.as_tensor(model.replay_buffer.observations[rows, 0], dtype=th.float32)
+        actor, critic = model.actor, model.critic
+        running_std = actor.features_extractor.norm.running_var.sqrt()
+        with th.no_grad():
+            acting = actor(states)  # eval mode: running statistics
+            q_acting = critic.q1_forward(states, acting)
+            layers = batch_norm_layers(actor) + batch_norm_layers(critic)
+            with frozen_batch_norm_stats(layers):  # minibatch statistics, as in the losses
+                batched = th.cat([actor(chunk) for chunk in states.split(64)])
+                q_batched = th.cat(
+                    [
+                        critic.q1_forward(s, a)
+                        for s, a in zip(states.split(64), acting.split(64), strict=True)
+                    ]
+                )
+        fmt = ", ".join
+        print(
+            f"{model.num_timesteps} | {ret:.0f} | "
+            f"{fmt(f'{v:.3f}' for v in states.std(0).tolist())} | "
+            f"{fmt(f'{v:.3f}' for v in running_std.tolist())} | "
+            f"{(acting - batched).abs().mean():.3f} | {acting.abs().mean():.3f} | "
+            f"{(q_acting - q_batched).abs().mean():.3f} (Q ~ {q_acting.mean():.1f})",
+            flush=True,
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("probe", choices=list(PROBE_EVERY))
@@ -109,8 +158,10 @@ def main() -> None:
     th.set_num_threads(1)
     if args.probe == "targets":
         probe_targets(args.steps, args.weight_decay, args.decay_params)
-    else:
+    elif args.probe == "action":
         probe_action(args.steps)
+    else:
+        probe_batchnorm(args.steps)
 
 
 if __name__ == "__main__":
