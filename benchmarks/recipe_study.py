@@ -152,6 +152,11 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "defaults_no_bn": dict(policy_kwargs=dict(batch_norm=False)),
     "defaults_actor_lr_1e-3": dict(actor_learning_rate=1e-3),
     "defaults_batch_256": dict(batch_size=256),
+    # Without batch norm (the best single departure), one more stated value departed.
+    "defaults_no_bn_tau_0.005": dict(policy_kwargs=dict(batch_norm=False), tau=0.005),
+    "defaults_no_bn_actor_lr_1e-3": dict(
+        policy_kwargs=dict(batch_norm=False), actor_learning_rate=1e-3
+    ),
 }
 
 
