@@ -3,21 +3,23 @@
 # (SB3) or soft-updated (rllab) instead of their own batch statistics (the silent choice the
 # recipe study replaced). Its own runs folder, so that it can run beside the other sweeps.
 #   python -m ddpg_sb3.bench run benchmarks/specs/recipe_ablations.yml
+# These runs predate the low-dimensional defaults' departure from batch norm and tau (issue 10);
+# the paper's values they ran with are pinned below, so the spec says what ran and resumes.
 name: recipe_ablations
 runs_dir: benchmarks/results/recipe_ablations
 algorithms:
   ddpg_paper_no_bn:
     algo: ddpg_paper
-    overrides: {policy_kwargs: {batch_norm: false}}
+    overrides: {tau: 0.001, policy_kwargs: {batch_norm: false}}
   ddpg_paper_cntrl:
     algo: ddpg_paper
-    overrides: {target_network: false}
+    overrides: {target_network: false, tau: 0.001, policy_kwargs: {batch_norm: true}}
   ddpg_paper_copy_targets:
     algo: ddpg_paper
-    overrides: {target_batch_norm: copy}
+    overrides: {target_batch_norm: copy, tau: 0.001, policy_kwargs: {batch_norm: true}}
   ddpg_paper_polyak_targets:
     algo: ddpg_paper
-    overrides: {target_batch_norm: polyak}
+    overrides: {target_batch_norm: polyak, tau: 0.001, policy_kwargs: {batch_norm: true}}
 envs: [Pendulum-v1]
 seeds: 3
 budget: 30000

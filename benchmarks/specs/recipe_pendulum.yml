@@ -2,13 +2,16 @@
 # 5 seeds, 30k steps: mean >= -250 (rl_zoo3's published DDPG: -152 +- 94 at 20k). Beside it the
 # strictly faithful recipe (the paper's critic L2 1e-2) and stock TD3.
 #   python -m ddpg_sb3.bench run benchmarks/specs/recipe_pendulum.yml
+# These runs predate the low-dimensional defaults' departure from batch norm and tau (issue 10);
+# the paper's values they ran with are pinned below, so the spec says what ran and resumes.
 name: recipe_pendulum
 runs_dir: benchmarks/results/recipe
 algorithms:
-  ddpg_paper: {}
+  ddpg_paper:
+    overrides: {tau: 0.001, policy_kwargs: {batch_norm: true}}
   ddpg_paper_strict:
     algo: ddpg_paper
-    overrides: {policy_kwargs: {critic_weight_decay: 0.01}}
+    overrides: {tau: 0.001, policy_kwargs: {critic_weight_decay: 0.01, batch_norm: true}}
   td3: {}
 envs: [Pendulum-v1]
 seeds: 5

@@ -2,10 +2,13 @@
 # 500k steps (Spinning Up's DDPG: 437 at 100k, 801 at 500k; TD3: 783, 854). Long: the harness
 # resumes it (run the same command again) and a larger budget extends it. Its own runs folder.
 #   nohup python -m ddpg_sb3.bench run benchmarks/specs/recipe_swingup.yml >> swingup.log 2>&1 &
+# These runs predate the low-dimensional defaults' departure from batch norm and tau (issue 10);
+# the paper's values they ran with are pinned below, so the spec says what ran and resumes.
 name: recipe_swingup
 runs_dir: benchmarks/results/recipe_swingup
 algorithms:
-  ddpg_paper: {}
+  ddpg_paper:
+    overrides: {tau: 0.001, policy_kwargs: {batch_norm: true}}
   td3: {}
 envs: [ddpg_envs/CartpoleSwingup-v0]
 seeds: 3
