@@ -56,7 +56,15 @@ PARTS = (
 
 
 def make(env_id: str, policy: str, warmup: int, seed: int) -> PaperDDPG:
-    model = PaperDDPG(policy, gym.make(env_id), learning_starts=warmup, seed=seed, device="cpu")
+    # The paper's batch norm on both (PaperMlpPolicy's default has none): same kind of networks.
+    model = PaperDDPG(
+        policy,
+        gym.make(env_id),
+        learning_starts=warmup,
+        seed=seed,
+        device="cpu",
+        policy_kwargs=dict(batch_norm=True),
+    )
     model.learn(warmup + 10)  # fills the buffer; the last 10 steps warm up the update
     return model
 

@@ -16,8 +16,9 @@ of the deterministic policy, for the recipe with and without the paper's L2 1e-2
 
     python benchmarks/recipe_probes.py action --steps 10000
 
-Both use the recipe's defaults otherwise, seed 0, one torch thread, and a 100-step warm-up so
-that the first updates are in view.
+All three run the paper's batch norm and tau 0.001 (the defaults before the balance study);
+the first two use the recipe's defaults otherwise, seed 0, one torch thread, and a 100-step
+warm-up so that the first updates are in view.
 
 ``batchnorm``: why batch norm slows the balance task. With the recipe's defaults (rllab's 10k
 policy warm-up) on CartpoleBalance-v0, every 10k steps: the eval return; the std of each state
@@ -51,8 +52,11 @@ def probe_targets(steps: int, weight_decay: float, decay_params: str) -> None:
         seed=0,
         learning_starts=100,
         target_batch_norm="copy",
+        tau=paper.TAU,
         policy_kwargs=dict(
-            critic_weight_decay=weight_decay, critic_weight_decay_params=decay_params
+            batch_norm=True,
+            critic_weight_decay=weight_decay,
+            critic_weight_decay_params=decay_params,
         ),
     )
     print("step | target layer-1 variance / copied running variance (mean over units, max)")
@@ -89,7 +93,8 @@ def probe_action(steps: int) -> None:
             env_id,
             seed=0,
             learning_starts=100,
-            policy_kwargs=dict(critic_weight_decay=weight_decay),
+            tau=paper.TAU,
+            policy_kwargs=dict(batch_norm=True, critic_weight_decay=weight_decay),
         )
         eval_env = gym.make(env_id)
         while model.num_timesteps < steps:
@@ -110,7 +115,9 @@ def probe_action(steps: int) -> None:
 
 def probe_batchnorm(steps: int) -> None:
     env_id = "ddpg_envs/CartpoleBalance-v0"
-    model = PaperDDPG("PaperMlpPolicy", env_id, seed=0)
+    model = PaperDDPG(
+        "PaperMlpPolicy", env_id, seed=0, tau=paper.TAU, policy_kwargs=dict(batch_norm=True)
+    )
     eval_env = gym.make(env_id)
     print(
         "step | eval return | replay std of x, cos, sin, x', theta' | actor's running std | "

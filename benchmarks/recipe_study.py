@@ -41,6 +41,7 @@ BASE: dict[str, Any] = dict(
     target_batch_norm="copy",
     actor_loss_batch_norm="batch",
     reward_scale=1.0,
+    tau=1e-3,
     policy_kwargs=dict(batch_norm=True, critic_weight_decay=1e-2, critic_weight_decay_params="all"),
 )
 
@@ -65,6 +66,9 @@ SB3_VALUES: dict[str, Any] = dict(
     action_noise="gaussian_0.1",
     learning_starts=1000,
 )
+
+# The paper's batch norm and tau, which PaperDDPG's low-dimensional defaults no longer have.
+PAPER_VALUES: dict[str, Any] = dict(tau=1e-3, policy_kwargs=dict(batch_norm=True))
 
 VARIANTS: dict[str, dict[str, Any]] = {
     # Before the study.
@@ -144,18 +148,19 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "sb3_values_paper_actor_lr": _variant(**{**SB3_VALUES, "actor_learning_rate": 1e-4}),
     "sb3_values_paper_batch": _variant(**{**SB3_VALUES, "batch_size": 64}),
     "sb3_values_paper_noise": _variant(**{**SB3_VALUES, "action_noise": "paper"}),
-    # From PaperDDPG's defaults (the recipe as fixed: rllab's 10k policy warm-up, targets on
-    # their own batch statistics, no L2), one stated value departed at a time: which of them
-    # keeps the balance task from 900 within 100k steps.
-    "defaults": {},
-    "defaults_tau_0.005": dict(tau=0.005),
-    "defaults_no_bn": dict(policy_kwargs=dict(batch_norm=False)),
-    "defaults_actor_lr_1e-3": dict(actor_learning_rate=1e-3),
-    "defaults_batch_256": dict(batch_size=256),
+    # From PaperDDPG's defaults as they were before these rows (rllab's 10k policy warm-up,
+    # targets on their own batch statistics, no L2; the paper's batch norm and tau 0.001), one
+    # stated value departed at a time: which of them keeps the balance task from 900 within
+    # 100k steps. The last row is the default since.
+    "defaults": dict(PAPER_VALUES),
+    "defaults_tau_0.005": dict(PAPER_VALUES, tau=0.005),
+    "defaults_no_bn": dict(tau=1e-3, policy_kwargs=dict(batch_norm=False)),
+    "defaults_actor_lr_1e-3": dict(PAPER_VALUES, actor_learning_rate=1e-3),
+    "defaults_batch_256": dict(PAPER_VALUES, batch_size=256),
     # Without batch norm (the best single departure), one more stated value departed.
     "defaults_no_bn_tau_0.005": dict(policy_kwargs=dict(batch_norm=False), tau=0.005),
     "defaults_no_bn_actor_lr_1e-3": dict(
-        policy_kwargs=dict(batch_norm=False), actor_learning_rate=1e-3
+        tau=1e-3, policy_kwargs=dict(batch_norm=False), actor_learning_rate=1e-3
     ),
 }
 

@@ -169,17 +169,22 @@ def _variants(
         seed=0,
     )
     paper_common = dict(common, warmup="uniform")  # SB3's warm-up, as the stock rows
+    # The paper's batch norm, which PaperMlpPolicy no longer has by default, in every row that
+    # does not say otherwise: the rows compare the same networks as before.
+    bn = dict(batch_norm=True)
 
     def noise() -> ActionNoise:  # one process per model
         return paper_action_noise(n_actions)
 
     def compiled() -> PaperDDPG:
-        model = PaperDDPG("PaperMlpPolicy", env_id, action_noise=noise(), **paper_common)
+        model = PaperDDPG(
+            "PaperMlpPolicy", env_id, action_noise=noise(), policy_kwargs=bn, **paper_common
+        )
         model._stacked.step = th.compile(model._stacked.step, dynamic=False)  # type: ignore[union-attr]
         return model
 
     def trainer(k: int) -> MultiSeedDDPG:
-        kwargs = dict(paper_common)
+        kwargs = dict(paper_common, policy_kwargs=bn)
         del kwargs["seed"]
         return MultiSeedDDPG.make(env_id, list(range(k)), **kwargs)
 
@@ -226,7 +231,7 @@ def _variants(
                 PaperMlpPolicy,
                 env_id,
                 learning_rate=paper.CRITIC_LEARNING_RATE,
-                policy_kwargs=dict(optimizer_kwargs=dict(fused=False)),
+                policy_kwargs=dict(bn, optimizer_kwargs=dict(fused=False)),
                 action_noise=noise(),
                 **common,
             ),
@@ -234,13 +239,20 @@ def _variants(
         Variant(
             "PaperDDPG, nn.Module path (fast_update=False)",
             lambda: PaperDDPG(
-                "PaperMlpPolicy", env_id, action_noise=noise(), fast_update=False, **paper_common
+                "PaperMlpPolicy",
+                env_id,
+                action_noise=noise(),
+                fast_update=False,
+                policy_kwargs=bn,
+                **paper_common,
             ),
             baseline=stock_bn,
         ),
         Variant(
-            "PaperDDPG, fast path (default)",
-            lambda: PaperDDPG("PaperMlpPolicy", env_id, action_noise=noise(), **paper_common),
+            "PaperDDPG, fast path",
+            lambda: PaperDDPG(
+                "PaperMlpPolicy", env_id, action_noise=noise(), policy_kwargs=bn, **paper_common
+            ),
             baseline=stock_bn,
         ),
     ]
@@ -307,7 +319,12 @@ def profile_updates(
     operators' times, so "outside operators" is a lower bound (0 where the two cross)."""
     from torch.profiler import ProfilerActivity, profile
 
-    kwargs = dict(buffer_size=10_000, learning_starts=warmup, warmup="uniform")
+    kwargs = dict(
+        buffer_size=10_000,
+        learning_starts=warmup,
+        warmup="uniform",
+        policy_kwargs=dict(batch_norm=True),  # the networks of the rows above
+    )
     models = {
         "nn.Module path": PaperDDPG("PaperMlpPolicy", env_id, fast_update=False, **kwargs),
         "fast path": PaperDDPG("PaperMlpPolicy", env_id, **kwargs),
@@ -359,7 +376,12 @@ def profile_rollouts(env_id: str, seeds: int, steps: int = 1000) -> None:
     """The rest of an env step: CPU time per env step without updates (the policy acts from
     the first step, ``learning_starts`` never reached), SB3's rollout loop against the lockstep
     trainer's."""
-    kwargs = dict(buffer_size=10_000, learning_starts=10**9, warmup="policy")
+    kwargs = dict(
+        buffer_size=10_000,
+        learning_starts=10**9,
+        warmup="policy",
+        policy_kwargs=dict(batch_norm=True),  # the networks of the rows above
+    )
     models = {
         "PaperDDPG nn.Module path (SB3's collect_rollouts, predict)": PaperDDPG(
             "PaperMlpPolicy", env_id, fast_update=False, **kwargs
@@ -534,7 +556,7 @@ def main() -> None:
             f"{args.seeds} seeds) against one seed's step (median of per-round ratios):"
         )
         for single in (
-            "PaperDDPG, fast path (default)",
+            "PaperDDPG, fast path",
             "PaperDDPG, nn.Module path (fast_update=False)",
             "MultiSeedDDPG, K=1",
         ):

@@ -47,8 +47,11 @@ Where the paper is silent, the defaults are named in ``ddpg_sb3.paper`` and each
 - ``learning_starts=10_000`` with ``warmup="policy"``: rllab's 10k transitions of the untrained
   policy plus noise before the first update; ``reward_scale=1``.
 
-Where the default departs from a value the paper states, ``recipe="paper-strict"`` restores it:
-the critic's L2 (paper 1e-2, default 0; ``ddpg_sb3.paper.DEFAULT_CRITIC_WEIGHT_DECAY`` says why).
+Where the default departs from a value the paper states, ``recipe="paper-strict"`` restores it
+(``ddpg_sb3.paper``'s ``DEFAULT_*`` constants say why, with the measurements): the critic's L2
+(paper 1e-2, default 0), and for low-dimensional observations batch norm (``PaperMlpPolicy``
+default off) and tau (paper 0.001, default 0.005). The pixel networks keep batch norm and
+tau 0.001.
 """
 
 from __future__ import annotations
@@ -95,12 +98,18 @@ ACTOR_LOSS_BATCH_NORM = ("batch", "running")
 WARMUP = ("uniform", "policy")
 """Choices of ``PaperDDPG(warmup=...)``."""
 
-RECIPES: dict[str, dict[str, dict[str, Any]]] = {
+RECIPES: dict[str, dict[str, Any]] = {
     # The paper's stated values, with the silent choices filled as documented, and the measured
     # departures (ddpg_sb3.paper's DEFAULT_* constants).
     "default": {"policy_kwargs": {}},
     # Every value the paper states, as stated (the same silent choices).
-    "paper-strict": {"policy_kwargs": {"critic_weight_decay": paper.CRITIC_WEIGHT_DECAY}},
+    "paper-strict": {
+        "tau": paper.TAU,
+        "policy_kwargs": {
+            "critic_weight_decay": paper.CRITIC_WEIGHT_DECAY,
+            "batch_norm": paper.BATCH_NORM,
+        },
+    },
 }
 """Choices of ``PaperDDPG(recipe=...)``: what each sets where the caller gives no value."""
 
@@ -137,7 +146,9 @@ class PaperDDPG(DDPG):
     :param warmup: how those steps act: ``"policy"`` (default, rllab: the untrained policy plus
         the noise) or ``"uniform"`` (SB3: uniform random actions, plus the noise)
     :param batch_size: minibatch size (default: the paper's 64; pixels 16)
-    :param tau: soft target update coefficient (the paper: 0.001)
+    :param tau: soft target update coefficient (the paper: 0.001; default: 0.005 for
+        low-dimensional observations, a measured departure, ``ddpg_sb3.paper.DEFAULT_TAU``;
+        the paper's 0.001 for pixels and ``recipe="paper-strict"``)
     :param gamma: discount (the paper: 0.99)
     :param train_freq: update every ``train_freq`` steps (the paper: every step)
     :param gradient_steps: gradient steps per update (the paper: 1)
@@ -172,8 +183,8 @@ class PaperDDPG(DDPG):
     :param tensorboard_log: tensorboard log directory
     :param policy_kwargs: keyword arguments of the policy, e.g. ``dict(batch_norm=False)``
     :param recipe: ``"default"``, or ``"paper-strict"`` for every value the paper states, as
-        stated, where the default departs from it (the critic's L2 1e-2); explicit arguments
-        win over either
+        stated, where the default departs from it (the critic's L2 1e-2; for low-dimensional
+        observations also batch norm and tau 0.001); explicit arguments win over either
     :param verbose: verbosity
     :param seed: random seed
     :param device: torch device
@@ -195,7 +206,7 @@ class PaperDDPG(DDPG):
         buffer_size: int | None = None,
         learning_starts: int = paper.LEARNING_STARTS,
         batch_size: int | None = None,
-        tau: float = paper.TAU,
+        tau: float | None = None,
         gamma: float = paper.GAMMA,
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = 1,
@@ -229,7 +240,7 @@ class PaperDDPG(DDPG):
             raise ValueError(
                 f"action_noise must be an ActionNoise, None or 'paper', got {action_noise!r}"
             )
-        if not 0.0 < tau <= 1.0:
+        if tau is not None and not 0.0 < tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1], got {tau}")
         _choice("recipe", recipe, tuple(RECIPES))
         policy_kwargs = {**RECIPES[recipe]["policy_kwargs"], **(policy_kwargs or {})}
@@ -247,7 +258,7 @@ class PaperDDPG(DDPG):
             buffer_size=paper.BUFFER_SIZE if buffer_size is None else buffer_size,
             learning_starts=learning_starts,
             batch_size=paper.BATCH_SIZE if batch_size is None else batch_size,
-            tau=tau,
+            tau=paper.TAU if tau is None else tau,  # resolved below, once the spaces are known
             gamma=gamma,
             train_freq=train_freq,
             gradient_steps=gradient_steps,
@@ -278,9 +289,15 @@ class PaperDDPG(DDPG):
         self.fast_update = fast_update
         # Pixel defaults (on load without an env the saved values replace these).
         observation_space = getattr(self, "observation_space", None)
-        if observation_space is not None and is_image_space(
+        pixels = observation_space is not None and is_image_space(
             observation_space, check_channels=False
-        ):
+        )
+        if tau is None:
+            # The low-dimensional networks' measured departure (paper.DEFAULT_TAU); pixels and
+            # "paper-strict" keep the paper's.
+            tau = RECIPES[recipe].get("tau", paper.TAU if pixels else paper.DEFAULT_TAU)
+        self.tau = tau
+        if pixels:
             if buffer_size is None:
                 self.buffer_size = paper.PIXEL_BUFFER_SIZE
             if batch_size is None:
@@ -301,7 +318,8 @@ class PaperDDPG(DDPG):
                 "PaperDDPG needs a PaperPolicy (PaperMlpPolicy, PaperCnnPolicy), "
                 f"got {self.policy_class}"
             )
-        if self.policy_kwargs.get("batch_norm", True) and self.batch_size < 2:
+        batch_norm = self.policy_kwargs.get("batch_norm", self.policy_class.default_batch_norm)
+        if batch_norm and self.batch_size < 2:
             raise ValueError(f"batch norm needs batch_size >= 2, got {self.batch_size}")
         if self.action_noise == PAPER_NOISE:
             assert isinstance(self.action_space, spaces.Box)

@@ -18,6 +18,18 @@ CRITIC_WEIGHT_DECAY = 1e-2
 # saturates and scores below a zero-force policy), whichever parameters it covers and however
 # the rewards are scaled (BENCHMARKS.md, the recipe study).
 DEFAULT_CRITIC_WEIGHT_DECAY = 0.0
+# Batch norm on the state input, every actor layer and the critic layers before the action.
+BATCH_NORM = True
+# Departures (ours, measured) for the low-dimensional networks: no batch norm and tau 0.005;
+# ``recipe="paper-strict"`` restores the paper's batch norm and tau 0.001. With the paper's
+# values CartpoleBalance-v0 scores 476 +- 49 at 100k steps over 5 seeds (a zero-force policy
+# 744), and no silent choice the study tried gets it near 900 (target statistics copied,
+# soft-updated or the targets' own; the actor loss on batch or running statistics; momentum 0.1
+# or 0.01; three warm-ups); without batch norm 811 (2 seeds), with tau 0.005 as well 943 +- 48
+# (5 seeds; BENCHMARKS.md, the recipe study). With batch norm, tau 0.005 alone scores 457 (seed
+# 0). Pendulum-v1 learns either way (-136 +- 27 at 30k against -141 +- 32). The pixel networks
+# keep both stated values (not measured; FixedReacherPixels-v0 learns with them).
+DEFAULT_BATCH_NORM = False
 # Ours (the paper says "L2 weight decay", not on which parameters): the weight matrices, never
 # biases or batch-norm scale and shift, as rllab's DDPG (its "regularizable" parameters).
 CRITIC_WEIGHT_DECAY_PARAMS = "weights"
@@ -43,6 +55,7 @@ BATCH_NORM_MOMENTUM = 0.1
 
 GAMMA = 0.99
 TAU = 1e-3
+DEFAULT_TAU = 5e-3  # the low-dimensional default: see DEFAULT_BATCH_NORM (TD3's and SB3's value)
 
 # Replay buffer and minibatch sizes.
 BUFFER_SIZE = 1_000_000

@@ -241,7 +241,9 @@ class PaperPolicy(TD3Policy):
         (default: the paper's 400-300, pixels 200-200)
     :param activation_fn: hidden activation (the paper: ReLU)
     :param batch_norm: batch norm on the state input, every actor layer and the critic layers
-        before the action input (off for the paper's Figure 2 ablation)
+        before the action input, as the paper (default: the class's ``default_batch_norm``:
+        ``PaperCnnPolicy`` on, ``PaperMlpPolicy`` off, a measured departure, see
+        ``ddpg_sb3.paper.DEFAULT_BATCH_NORM``; ``recipe="paper-strict"`` turns it on)
     :param critic_weight_decay: L2 weight decay of the critic (default 0, a measured departure
         from the paper's 1e-2: see ``ddpg_sb3.paper.DEFAULT_CRITIC_WEIGHT_DECAY``)
     :param critic_weight_decay_params: which critic parameters the L2 covers, which the paper
@@ -275,6 +277,7 @@ class PaperPolicy(TD3Policy):
     default_critic_action_layer: int = paper.CRITIC_ACTION_LAYER
     default_final_layer_init: float = paper.FINAL_LAYER_INIT
     default_features_extractor_class: type[BaseFeaturesExtractor] = PaperMlpExtractor
+    default_batch_norm: bool = paper.DEFAULT_BATCH_NORM
 
     def __init__(
         self,
@@ -283,7 +286,7 @@ class PaperPolicy(TD3Policy):
         lr_schedule: Schedule,
         net_arch: list[int] | dict[str, list[int]] | None = None,
         activation_fn: type[nn.Module] = nn.ReLU,
-        batch_norm: bool = True,
+        batch_norm: bool | None = None,
         critic_weight_decay: float = paper.DEFAULT_CRITIC_WEIGHT_DECAY,
         critic_weight_decay_params: str = paper.CRITIC_WEIGHT_DECAY_PARAMS,
         batch_norm_momentum: float = paper.BATCH_NORM_MOMENTUM,
@@ -340,7 +343,7 @@ class PaperPolicy(TD3Policy):
         self.net_arch = net_arch
         self.actor_arch, self.critic_arch = get_actor_critic_arch(net_arch)
         self.activation_fn = activation_fn
-        self.batch_norm = batch_norm
+        self.batch_norm = self.default_batch_norm if batch_norm is None else batch_norm
         self.critic_weight_decay = critic_weight_decay
         self.critic_weight_decay_params = critic_weight_decay_params
         self.batch_norm_momentum = batch_norm_momentum
@@ -474,7 +477,8 @@ class PaperPolicy(TD3Policy):
 
 
 class PaperMlpPolicy(PaperPolicy):
-    """The paper's low-dimensional networks: 400-300, action into the critic's 2nd layer."""
+    """The paper's low-dimensional networks: 400-300, action into the critic's 2nd layer;
+    without batch norm by default (``ddpg_sb3.paper.DEFAULT_BATCH_NORM`` says why)."""
 
 
 class PaperCnnPolicy(PaperPolicy):
@@ -485,3 +489,4 @@ class PaperCnnPolicy(PaperPolicy):
     default_critic_action_layer = paper.PIXEL_CRITIC_ACTION_LAYER
     default_final_layer_init = paper.PIXEL_FINAL_LAYER_INIT
     default_features_extractor_class = PaperCnnExtractor
+    default_batch_norm = paper.BATCH_NORM

@@ -9,7 +9,7 @@ ddpg_envs/CartpoleSwingup-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -21,7 +21,7 @@ ddpg_envs/CartpoleSwingup-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -32,7 +32,7 @@ ddpg_envs/CartpoleBalance-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -44,7 +44,7 @@ ddpg_envs/CartpoleBalance-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -55,7 +55,7 @@ ddpg_envs/CartpoleSwingupSparse-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -67,7 +67,7 @@ ddpg_envs/CartpoleSwingupSparse-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -78,7 +78,7 @@ ddpg_envs/CartpoleBalanceSparse-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -90,7 +90,7 @@ ddpg_envs/CartpoleBalanceSparse-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -101,7 +101,7 @@ ddpg_envs/Reacher-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -113,7 +113,7 @@ ddpg_envs/Reacher-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -124,7 +124,7 @@ ddpg_envs/FixedReacher-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -136,7 +136,7 @@ ddpg_envs/FixedReacher-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -147,7 +147,7 @@ ddpg_envs/Cheetah-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -159,7 +159,7 @@ ddpg_envs/Cheetah-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -170,7 +170,7 @@ ddpg_envs/HardCheetah-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -182,7 +182,7 @@ ddpg_envs/HardCheetah-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -193,7 +193,7 @@ ddpg_envs/Walker-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -205,7 +205,7 @@ ddpg_envs/Walker-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -216,7 +216,7 @@ ddpg_envs/ArmReacher-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -228,7 +228,7 @@ ddpg_envs/ArmReacher-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -239,7 +239,7 @@ ddpg_envs/Gripper-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -251,7 +251,7 @@ ddpg_envs/Gripper-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -262,7 +262,7 @@ ddpg_envs/GripperRandom-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -274,7 +274,7 @@ ddpg_envs/GripperRandom-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -285,7 +285,7 @@ ddpg_envs/GripperGoal-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -297,7 +297,7 @@ ddpg_envs/GripperGoal-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -309,7 +309,7 @@ ddpg_envs/Jenga-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -321,7 +321,7 @@ ddpg_envs/Jenga-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -332,7 +332,7 @@ ddpg_envs/JengaTarget-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -344,7 +344,7 @@ ddpg_envs/JengaTarget-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -355,7 +355,7 @@ ddpg_envs/JengaPlace-v0:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -367,7 +367,7 @@ ddpg_envs/JengaPlace-v0:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
@@ -701,7 +701,7 @@ Pendulum-v1:
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
-  tau: 0.001
+  tau: 0.005
   batch_size: 64
   buffer_size: 1000000
   learning_starts: 10000
@@ -713,7 +713,7 @@ Pendulum-v1:
   actor_loss_batch_norm: batch
   policy_kwargs:
     net_arch: [400, 300]
-    batch_norm: true
+    batch_norm: false
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights

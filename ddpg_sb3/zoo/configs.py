@@ -108,7 +108,8 @@ def task_of(env_id: str) -> Task:
 
 def ddpg_paper(task: Task) -> dict[str, Any]:
     """The paper's recipe (SPEC section 2), every value spelled out: the stated ones, the
-    silent choices and the departure (the critic's L2) as ``ddpg_sb3.paper`` names them."""
+    silent choices and the departures (the critic's L2; for low-dimensional observations batch
+    norm and tau) as ``ddpg_sb3.paper`` names them."""
     pixels = task.kind == "pixels"
     entry: dict[str, Any] = {
         "n_timesteps": task.budget,
@@ -116,7 +117,8 @@ def ddpg_paper(task: Task) -> dict[str, Any]:
         "actor_learning_rate": paper.ACTOR_LEARNING_RATE,
         "critic_learning_rate": paper.CRITIC_LEARNING_RATE,
         "gamma": paper.GAMMA,
-        "tau": paper.TAU,
+        # The low-dimensional defaults depart from tau and batch norm (paper.DEFAULT_BATCH_NORM).
+        "tau": paper.TAU if pixels else paper.DEFAULT_TAU,
         "batch_size": paper.PIXEL_BATCH_SIZE if pixels else paper.BATCH_SIZE,
         "buffer_size": paper.PIXEL_BUFFER_SIZE if pixels else paper.BUFFER_SIZE,
         "learning_starts": paper.LEARNING_STARTS,
@@ -133,7 +135,7 @@ def ddpg_paper(task: Task) -> dict[str, Any]:
         "actor_loss_batch_norm": paper.ACTOR_LOSS_BATCH_NORM,
         "policy_kwargs": {
             "net_arch": list(paper.PIXEL_HIDDEN_SIZES if pixels else paper.HIDDEN_SIZES),
-            "batch_norm": True,
+            "batch_norm": paper.BATCH_NORM if pixels else paper.DEFAULT_BATCH_NORM,
             "batch_norm_momentum": paper.BATCH_NORM_MOMENTUM,
             # The paper's 1e-2 is recipe "paper-strict"; see paper.DEFAULT_CRITIC_WEIGHT_DECAY.
             "critic_weight_decay": paper.DEFAULT_CRITIC_WEIGHT_DECAY,

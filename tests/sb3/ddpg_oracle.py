@@ -56,8 +56,18 @@ def linear(x: th.Tensor, params: Params, prefix: str) -> th.Tensor:
     return y + params[prefix + "bias"] if prefix + "bias" in params else y
 
 
+def _has_batch_norm(p: Params) -> bool:
+    # With batch norm the hidden layers are (linear, BN, ReLU) and "mu.1." is a BN layer.
+    return "mu.1.weight" in p or "state_net.1.weight" in p
+
+
 def actor(s: th.Tensor, p: Params, stats: Params | None = None, m: float = 0.1) -> th.Tensor:
-    """mu(s): BN(s) -> 400 -> BN -> ReLU -> 300 -> BN -> ReLU -> tanh(linear)."""
+    """mu(s): BN(s) -> 400 -> BN -> ReLU -> 300 -> BN -> ReLU -> tanh(linear); without batch
+    norm 400 -> ReLU -> 300 -> ReLU -> tanh(linear)."""
+    if not _has_batch_norm(p):
+        x = th.relu(linear(s, p, "mu.0."))
+        x = th.relu(linear(x, p, "mu.2."))
+        return th.tanh(linear(x, p, "mu.4."))
     x = batch_norm(s, p, "features_extractor.norm.", stats, m)
     x = th.relu(batch_norm(linear(x, p, "mu.0."), p, "mu.1.", stats, m))
     x = th.relu(batch_norm(linear(x, p, "mu.3."), p, "mu.4.", stats, m))
@@ -67,9 +77,13 @@ def actor(s: th.Tensor, p: Params, stats: Params | None = None, m: float = 0.1) 
 def critic(
     s: th.Tensor, a: th.Tensor, p: Params, stats: Params | None = None, m: float = 0.1
 ) -> th.Tensor:
-    """Q(s, a): BN(s) -> 400 -> BN -> ReLU, then [., a] -> 300 -> ReLU -> linear."""
-    x = batch_norm(s, p, "features_extractor.norm.", stats, m)
-    x = th.relu(batch_norm(linear(x, p, "state_net.0."), p, "state_net.1.", stats, m))
+    """Q(s, a): BN(s) -> 400 -> BN -> ReLU, then [., a] -> 300 -> ReLU -> linear; without
+    batch norm 400 -> ReLU, then [., a] -> 300 -> ReLU -> linear."""
+    if _has_batch_norm(p):
+        x = batch_norm(s, p, "features_extractor.norm.", stats, m)
+        x = th.relu(batch_norm(linear(x, p, "state_net.0."), p, "state_net.1.", stats, m))
+    else:
+        x = th.relu(linear(s, p, "state_net.0."))
     x = th.relu(linear(th.cat([x, a], 1), p, "q_net.0."))
     return linear(x, p, "q_net.2.")
 

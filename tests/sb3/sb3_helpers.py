@@ -30,8 +30,13 @@ class TinyImageEnv(gym.Env):
 
 
 def make_pendulum(**kwargs) -> PaperDDPG:
+    """PaperDDPG on Pendulum-v1, by default with the paper's batch norm: most tests here check
+    its machinery, which the low-dimensional default (``paper.DEFAULT_BATCH_NORM``) leaves
+    out; ``batch_norm_default=True`` keeps the default."""
     kwargs.setdefault("buffer_size", 10_000)
     kwargs.setdefault("seed", 0)
+    if not kwargs.pop("batch_norm_default", False):
+        kwargs["policy_kwargs"] = {"batch_norm": True, **(kwargs.get("policy_kwargs") or {})}
     return PaperDDPG("PaperMlpPolicy", "Pendulum-v1", **kwargs)
 
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pytest
 import torch as th
-from sb3_helpers import make_pendulum
+from sb3_helpers import TinyImageEnv, make_pendulum
 
-from ddpg_sb3 import paper
+from ddpg_sb3 import PaperDDPG, paper
+from ddpg_sb3.torch_layers import batch_norm_layers
 
 
 def _lrs(optimizer: th.optim.Optimizer) -> set[float]:
@@ -45,6 +46,42 @@ def test_default_has_no_critic_l2_and_paper_strict_has_the_papers():
     # An explicit value wins over the recipe.
     mine = make_pendulum(recipe="paper-strict", policy_kwargs=dict(critic_weight_decay=1e-3))
     assert mine.policy.critic_weight_decay == 1e-3
+
+
+def test_low_dim_defaults_depart_from_batch_norm_and_tau_and_paper_strict_restores_them():
+    default = make_pendulum(batch_norm_default=True)
+    assert default.tau == paper.DEFAULT_TAU == 5e-3
+    assert not default.policy.batch_norm and not batch_norm_layers(default.policy)
+    strict = make_pendulum(recipe="paper-strict", batch_norm_default=True)
+    assert strict.tau == paper.TAU == 1e-3
+    assert strict.policy.batch_norm and batch_norm_layers(strict.actor)
+    assert batch_norm_layers(strict.critic)
+    # Explicit values win over either recipe.
+    mine = make_pendulum(
+        recipe="paper-strict",
+        tau=0.02,
+        policy_kwargs=dict(batch_norm=False),
+        batch_norm_default=True,
+    )
+    assert mine.tau == 0.02 and not batch_norm_layers(mine.policy)
+    assert make_pendulum(tau=0.02, batch_norm_default=True).tau == 0.02
+
+
+def test_a_loaded_model_keeps_its_tau_and_batch_norm(tmp_path):
+    for kwargs in (dict(), dict(recipe="paper-strict"), dict(tau=0.03)):
+        model = PaperDDPG("PaperMlpPolicy", "Pendulum-v1", buffer_size=10, **kwargs)
+        model.save(tmp_path / "model")
+        loaded = PaperDDPG.load(tmp_path / "model")
+        assert loaded.tau == model.tau
+        assert loaded.policy.batch_norm == model.policy.batch_norm
+        assert bool(batch_norm_layers(loaded.policy)) == model.policy.batch_norm
+
+
+def test_pixel_defaults_keep_the_papers_batch_norm_and_tau():
+    for recipe in ("default", "paper-strict"):
+        model = PaperDDPG("PaperCnnPolicy", TinyImageEnv(), buffer_size=10, recipe=recipe)
+        assert model.tau == paper.TAU
+        assert model.policy.batch_norm and batch_norm_layers(model.actor)
 
 
 def test_weight_decay_on_critic_weight_matrices_only():

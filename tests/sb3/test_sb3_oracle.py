@@ -24,10 +24,13 @@ def _split(module: th.nn.Module) -> tuple[dict, dict]:
     return params, stats
 
 
+# What each recipe sets, written out here rather than read from the model.
 WEIGHT_DECAY = {
     "default": paper.DEFAULT_CRITIC_WEIGHT_DECAY,
     "paper-strict": paper.CRITIC_WEIGHT_DECAY,
 }
+TAU = {"default": paper.DEFAULT_TAU, "paper-strict": paper.TAU}
+BATCH_NORM = {"default": paper.DEFAULT_BATCH_NORM, "paper-strict": paper.BATCH_NORM}
 
 
 def _oracle_from(model, recipe: str) -> OracleDDPG:
@@ -48,7 +51,7 @@ def _oracle_from(model, recipe: str) -> OracleDDPG:
             decayed=weights,
         ),
         gamma=paper.GAMMA,
-        tau=paper.TAU,
+        tau=TAU[recipe],
         momentum=paper.BATCH_NORM_MOMENTUM,
     )
 
@@ -56,7 +59,7 @@ def _oracle_from(model, recipe: str) -> OracleDDPG:
 def _both_updated(recipe: str = "paper-strict", **kwargs):
     """A model with a filled buffer and an oracle started from its weights, both after the
     same ``N_UPDATES`` minibatches."""
-    model = make_pendulum(learning_starts=10**9, recipe=recipe, **kwargs)
+    model = make_pendulum(learning_starts=10**9, recipe=recipe, batch_norm_default=True, **kwargs)
     model.learn(400)  # fills the buffer, no update yet
     assert model._n_updates == 0
     th.manual_seed(1)
@@ -89,7 +92,7 @@ def _compare(model, oracle) -> dict[str, float]:
         ("critic_target", _split(model.critic_target)[0], oracle.critic_target),
     ):
         assert mine.keys() == theirs.keys(), name
-        diffs[name] = max((mine[k] - theirs[k]).abs().max().item() for k in mine)
+        diffs[name] = max(((mine[k] - theirs[k]).abs().max().item() for k in mine), default=0.0)
     return diffs
 
 
@@ -107,6 +110,7 @@ def _outputs(model, oracle, s, a) -> dict[str, float]:
 def test_gradient_steps_equal_the_papers_algorithm_box(recipe):
     model, oracle = _both_updated(recipe)
     assert model.policy.critic_weight_decay == WEIGHT_DECAY[recipe]
+    assert bool(batch_norm_layers(model.actor)) == BATCH_NORM[recipe]
     diffs = _compare(model, oracle)
     # float32 with different summation orders (fused Adam, BLAS): a few ulp of values ~1.
     assert max(diffs.values()) < 1e-5, diffs
@@ -115,7 +119,9 @@ def test_gradient_steps_equal_the_papers_algorithm_box(recipe):
     outputs = _outputs(model, oracle, batch.observations, batch.actions)
     assert max(outputs.values()) < 1e-5, outputs
     # The updates moved everything by far more than that tolerance.
-    start = _oracle_from(make_pendulum(learning_starts=10**9), recipe)
+    start = _oracle_from(
+        make_pendulum(learning_starts=10**9, recipe=recipe, batch_norm_default=True), recipe
+    )
     assert (oracle.critic["q_net.2.weight"] - start.critic["q_net.2.weight"]).abs().max() > 1e-4
     assert not model.policy.training
 
