@@ -1,0 +1,16 @@
+# Issue 10: the recipe-study screen's best single departure on CartpoleBalance-v0 (seed 0:
+# without batch norm 834 at 100k, against 503 with it; tau 0.005 and actor rate 1e-3 did not
+# help), on the five seeds of recipe_balance.yml, in the same runs folder so one report shows
+# both. Everything else is PaperDDPG's defaults.
+#   python -m ddpg_sb3.bench run benchmarks/specs/recipe_balance_no_bn.yml
+name: recipe_balance_no_bn
+runs_dir: benchmarks/results/recipe
+algorithms:
+  ddpg_paper_no_bn:
+    algo: ddpg_paper
+    overrides: {policy_kwargs: {batch_norm: false}}
+envs: [ddpg_envs/CartpoleBalance-v0]
+seeds: 5
+budget: 100000
+eval: {every: 10000, episodes: 5}
+baselines: {episodes: 100}
