@@ -33,6 +33,8 @@ matplotlib.use("Agg")  # files only: no display on a server
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 from ddpg_sb3.bench import episodes as episode_scores
 from ddpg_sb3.bench.aggregate import aggregate_table, mean_band, performance_profiles
@@ -86,6 +88,19 @@ def _table(header: list[str], rows: list[list[str]]) -> list[str]:
 # Plots -------------------------------------------------------------------------------------
 
 
+def _save_figure(fig: Figure, ax: Axes, path: Path, xlabel: str, ylabel: str, title: str) -> Path:
+    """Labels, grid and legend of a one-axes report figure, saved to ``path`` and closed."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
 def plot_curves(
     evaluations: pd.DataFrame, normalize: Normalizer, out_dir: Path, reps: int
 ) -> dict[str, Path]:
@@ -111,16 +126,14 @@ def plot_curves(
             lw=0.8,
             label=normalize.source[env_id],
         )
-        ax.set_xlabel("environment steps")
-        ax.set_ylabel("evaluation return")
-        ax.set_title(_short(str(env_id)))
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="best")
-        fig.tight_layout()
-        path = out_dir / f"{str(env_id).replace('/', '-')}.png"
-        fig.savefig(path)
-        plt.close(fig)
-        paths[str(env_id)] = path
+        paths[str(env_id)] = _save_figure(
+            fig,
+            ax,
+            out_dir / f"{str(env_id).replace('/', '-')}.png",
+            "environment steps",
+            "evaluation return",
+            _short(str(env_id)),
+        )
     return paths
 
 
@@ -329,16 +342,14 @@ def plot_episodes(episodes: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
                 ax.plot([], [], color=color, label=f"{algo} seed {seed}")
         if rule is not None:
             ax.axhline(rule.score, color="black", ls="--", lw=0.8, label=f"solved: {rule.score:g}")
-        ax.set_xlabel("training episode")
-        ax.set_ylabel(f"score (thin), {window}-episode average (thick)")
-        ax.set_title(f"{_short(str(env_id))}: training episodes")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="best")
-        fig.tight_layout()
-        path = out_dir / f"episodes-{str(env_id).replace('/', '-')}.png"
-        fig.savefig(path)
-        plt.close(fig)
-        paths[str(env_id)] = path
+        paths[str(env_id)] = _save_figure(
+            fig,
+            ax,
+            out_dir / f"episodes-{str(env_id).replace('/', '-')}.png",
+            "training episode",
+            f"score (thin), {window}-episode average (thick)",
+            f"{_short(str(env_id))}: training episodes",
+        )
     return paths
 
 
