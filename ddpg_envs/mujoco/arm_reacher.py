@@ -37,8 +37,11 @@ class ArmReacher(Task):
 
     control_timestep = CONTROL_TIMESTEP
 
-    def __init__(self) -> None:
-        self._in_goal = Tolerance((0.0, GOAL_RADIUS))  # the indicator of the goal sphere
+    def __init__(self, goal_radius: float = GOAL_RADIUS) -> None:
+        if not (math.isfinite(goal_radius) and goal_radius > 0):
+            raise ValueError(f"goal_radius must be a positive number of metres, got {goal_radius!r}")
+        self.goal_radius = float(goal_radius)
+        self._in_goal = Tolerance((0.0, self.goal_radius))  # the indicator of the goal sphere
         # radius, height, angular speed, phase at t = 0, as Python floats: numpy scalars would
         # make goal_at several times slower; the speed also lives in an array for observation()
         self._orbit = (0.5, 0.4, 0.0, 0.0)
@@ -174,10 +177,15 @@ class ArmReacherEnv(MujocoTaskEnv):
         width: int = DEFAULT_RENDER_SIZE,
         height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "fixed",
+        goal_radius: float = GOAL_RADIUS,
     ) -> None:
+        task = ArmReacher(goal_radius)
+        physics = Physics.from_asset("arm_reacher.xml")
+        # The drawn goal sphere shows the region that pays.
+        physics.model.geom_size[physics.model.geom("goal").id, 0] = task.goal_radius
         super().__init__(
-            Physics.from_asset("arm_reacher.xml"),
-            ArmReacher(),
+            physics,
+            task,
             render_mode=render_mode,
             width=width,
             height=height,
