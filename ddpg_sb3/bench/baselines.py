@@ -2,7 +2,11 @@
 reference planner's (score 1, the paper's iLQG with the true dynamics).
 
 The random policy's return is measured here (``episodes`` episodes, cached per env by
-:class:`~ddpg_sb3.bench.store.BaselineCache`); the planner's comes from
+:class:`~ddpg_sb3.bench.store.BaselineCache`) on the env the runs train on: ``gym.make`` with the
+``env_kwargs`` of their hyper-parameters (none: the registered defaults), which the cached record
+keeps (``"env_kwargs"``; a record without the key was measured with none). A runs folder holds
+one baseline per env id, so its runs of one env id share one ``env_kwargs``: a cached baseline
+measured with others is an error, never reused nor overwritten. The planner's comes from
 ``ddpg_envs.planning.reference_scores()`` once that module provides it. Where no planner score
 exists, the report uses the best return any run reached on the task as score 1, and says so.
 """
@@ -18,18 +22,20 @@ import gymnasium as gym
 import numpy as np
 
 from ddpg_envs import registry
-from ddpg_sb3.bench.store import BaselineCache
+from ddpg_sb3.bench.store import BaselineCache, RunStore
 
 RANDOM_POLICY = "uniform random actions"
 
 
-def random_policy_returns(env_id: str, episodes: int, seed: int = 0) -> list[float]:
+def random_policy_returns(
+    env_id: str, episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None
+) -> list[float]:
     """Undiscounted returns of ``episodes`` episodes of uniform random actions (the paper's
-    score-0 policy), the first reset seeded with ``seed`` and the others continuing its
-    stream."""
+    score-0 policy) on ``gym.make(env_id, **env_kwargs)``, the first reset seeded with ``seed``
+    and the others continuing its stream."""
     import ddpg_envs  # noqa: F401  (registers the ids in a fresh worker)
 
-    env = gym.make(env_id)
+    env = gym.make(env_id, **(env_kwargs or {}))
     env.action_space.seed(seed)
     returns = []
     try:
@@ -46,13 +52,20 @@ def random_policy_returns(env_id: str, episodes: int, seed: int = 0) -> list[flo
     return returns
 
 
-def write_random_baseline(env_id: str, folder: str, episodes: int, seed: int = 0) -> str:
-    """Measures the random policy on ``env_id`` and caches it in ``folder``; returns the
-    file. The task Ray runs for each env of a sweep."""
+def write_random_baseline(
+    env_id: str,
+    folder: str,
+    episodes: int,
+    seed: int = 0,
+    env_kwargs: Mapping[str, Any] | None = None,
+) -> str:
+    """Measures the random policy on ``env_id`` built with ``env_kwargs`` and caches it in
+    ``folder``; returns the file. The task Ray runs for each env of a sweep."""
     start = time.perf_counter()
-    returns = random_policy_returns(env_id, episodes, seed)
+    returns = random_policy_returns(env_id, episodes, seed, env_kwargs)
     record = {
         "env": env_id,
+        "env_kwargs": dict(env_kwargs or {}),
         "policy": RANDOM_POLICY,
         "episodes": episodes,
         "seed": seed,
@@ -76,15 +89,66 @@ def missing_baselines(env_ids: Iterable[str], folder: Path, episodes: int) -> li
     return missing
 
 
+def mismatched_baselines(
+    env_kwargs: Mapping[str, Mapping[str, Any]], folder: Path
+) -> dict[str, dict[str, Any]]:
+    """Env id -> the ``env_kwargs`` its cached random baseline was measured with, for the ids
+    of ``env_kwargs`` (env id -> the env_kwargs of its runs) whose cached one has others."""
+    cache = BaselineCache(folder)
+    found: dict[str, dict[str, Any]] = {}
+    for env_id, wanted in env_kwargs.items():
+        record = cache.read(env_id)
+        if record is not None and record.get("env_kwargs", {}) != dict(wanted):
+            found[env_id] = record.get("env_kwargs", {})
+    return found
+
+
+def runs_env_kwargs(folders: Iterable[Path]) -> dict[str, dict[str, Any]]:
+    """Env id -> the ``env_kwargs`` of the runs in run ``folders`` (from their ``run.json``);
+    raises ValueError where runs of one env id have different ones."""
+    found: dict[str, dict[str, Any]] = {}
+    for folder in folders:
+        record = RunStore(folder).config()
+        if record is None:
+            continue
+        env_id = record["config"]["env_id"]
+        kwargs = dict(record["config"].get("hyperparams", {}).get("env_kwargs") or {})
+        if found.setdefault(env_id, kwargs) != kwargs:
+            raise ValueError(
+                f"runs of {env_id} use different env_kwargs ({found[env_id]!r} and {kwargs!r}), "
+                f"{folder} among them: one random baseline cannot normalize both; keep them in "
+                "separate runs folders"
+            )
+    return found
+
+
 def random_baselines(
-    env_ids: Iterable[str], folder: Path, episodes: int
+    env_ids: Iterable[str],
+    folder: Path,
+    episodes: int,
+    env_kwargs: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Env id -> cached random-policy record (``mean``, ``episodes``, ...), measuring here,
-    with ``episodes`` episodes, those not cached yet."""
-    cache = BaselineCache(folder)
+    with ``episodes`` episodes and ``env_kwargs[env_id]`` (default none), those not cached
+    yet. Raises ValueError where a cached one was measured with other ``env_kwargs`` than
+    those given (not checked without ``env_kwargs``)."""
+    env_ids, cache = list(env_ids), BaselineCache(folder)
+    if env_kwargs is not None:
+        wanted = {env_id: dict(env_kwargs.get(env_id, {})) for env_id in env_ids}
+        mismatched = mismatched_baselines(wanted, folder)
+        if mismatched:
+            raise ValueError(
+                "; ".join(
+                    f"{cache.path(e)} was measured with env_kwargs {kwargs!r}, the runs of {e} "
+                    f"use {wanted[e]!r}"
+                    for e, kwargs in mismatched.items()
+                )
+                + ": move that file away (it is measured again) or report those runs apart"
+            )
     for env_id in missing_baselines(env_ids, folder, 1):
         print(f"measuring the random policy on {env_id} ({episodes} episodes)", flush=True)
-        write_random_baseline(env_id, str(folder), episodes)
+        kwargs = env_kwargs.get(env_id) if env_kwargs is not None else None
+        write_random_baseline(env_id, str(folder), episodes, env_kwargs=kwargs)
     return {env_id: cache.read(env_id) for env_id in env_ids}  # type: ignore[misc]
 
 

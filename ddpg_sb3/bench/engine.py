@@ -22,10 +22,14 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
-from ddpg_sb3.bench.baselines import missing_baselines, write_random_baseline
+from ddpg_sb3.bench.baselines import (
+    mismatched_baselines,
+    missing_baselines,
+    write_random_baseline,
+)
 from ddpg_sb3.bench.runner import execute_run, no_checkpoint_message
 from ddpg_sb3.bench.spec import RunConfig, Spec, SpecError
-from ddpg_sb3.bench.store import RunStore, atomic_write_text, command_line
+from ddpg_sb3.bench.store import BaselineCache, RunStore, atomic_write_text, command_line
 from ddpg_sb3.zoo.validation import Problem
 
 PENDING, FINISHED, RESUMABLE = "pending", "finished", "resumable"
@@ -57,8 +61,24 @@ class SweepResult:
 def plan(spec: Spec) -> list[RunState]:
     """The state of every run of ``spec`` in ``spec.runs_dir``. Raises :class:`SpecError`
     when a run folder holds a run with other settings (another seed list is fine, other
-    hyper-parameters are not): resuming it would mix two experiments in one curve."""
+    hyper-parameters are not): resuming it would mix two experiments in one curve; and when
+    the folder's random baseline of an env was measured with other ``env_kwargs`` than the
+    spec's runs of it use (it normalizes every run of that env in the folder)."""
     states, problems = [], []
+    baselines = BaselineCache(spec.runs_dir / "baselines")
+    for env_id, recorded in mismatched_baselines(spec.env_kwargs, baselines.folder).items():
+        problems.append(
+            Problem(
+                str(spec.path),
+                "baselines",
+                env_id,
+                f"the runs folder holds a random baseline of {env_id} measured with env_kwargs "
+                f"{recorded!r} ({baselines.path(env_id)}), the spec's runs use "
+                f"{spec.env_kwargs[env_id]!r}: it normalizes every run of {env_id} in the folder, "
+                "so use another runs_dir for these runs (or, if no run there uses those "
+                "env_kwargs, move that file away and it is measured again)",
+            )
+        )
     for run in spec.runs:
         folder = spec.runs_dir / run.key
         store = RunStore(folder)
@@ -216,7 +236,12 @@ def run_sweep(
             )
             futures: dict[Any, str] = {}
             for env_id in missing:
-                ref = remote_baseline.remote(env_id, str(baselines_dir), spec.baseline_episodes)
+                ref = remote_baseline.remote(
+                    env_id,
+                    str(baselines_dir),
+                    spec.baseline_episodes,
+                    env_kwargs=spec.env_kwargs.get(env_id),
+                )
                 futures[ref] = f"baseline {env_id}"
             for state in todo:
                 futures[remote_run.remote(state.run, str(state.folder), command)] = state.run.key

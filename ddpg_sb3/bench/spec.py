@@ -28,6 +28,12 @@ directory, as rl_zoo3's ``-conf``), entry ``<env id>``, then ``overrides``, then
 The config's ``n_timesteps`` is replaced by the spec's budget, which counts env steps over all
 of a run's envs (SB3's ``num_timesteps``: one step of ``n_envs: 20`` vectorized envs is 20).
 
+``env_kwargs`` (from the config entry or the overrides, e.g. ``overrides: {env_kwargs:
+{goal_radius: 0.2}}``) builds the env of the runs and of its random-policy baseline
+(:mod:`ddpg_sb3.bench.baselines`). A runs folder normalizes each env id by one baseline, so every
+run of one env id in a spec must have the same ``env_kwargs``: runs of another variant of a task
+go in another spec with another ``runs_dir``.
+
 ``episode_log: true`` makes every run of the spec write one row per training episode
 (``episodes.csv``: the score averaged over its vectorized envs, :mod:`ddpg_sb3.bench.episodes`),
 and the report adds the episodes until solved for the envs that define "solved".
@@ -130,6 +136,12 @@ class RunConfig:
     episode_log: bool = False
 
     @property
+    def env_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments the run's env is made with (empty: the registered defaults)."""
+        value = self.hyperparams.get("env_kwargs")
+        return dict(value) if isinstance(value, Mapping) else {}
+
+    @property
     def env_name(self) -> str:
         """The env id as a folder name (rl_zoo3's convention: ``/`` becomes ``-``)."""
         return str(EnvironmentName(self.env_id))
@@ -186,6 +198,8 @@ class Spec:
     env_ids: tuple[str, ...]
     baseline_episodes: int
     max_retries: int
+    # Env id -> the env_kwargs of its runs, those of its random-policy baseline.
+    env_kwargs: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
 
 
 def deep_merge(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:
@@ -417,6 +431,26 @@ class _Checker:
             )
             self.problem(entry, key, f"{problem.message} (for {env_id})")
 
+    def env_kwargs(
+        self, runs: list[RunConfig], algorithms: Mapping[str, Any]
+    ) -> dict[str, dict[str, Any]]:
+        """Env id -> the env_kwargs of its runs (those of its first algorithm), with a problem
+        for each algorithm that runs it with others: one random baseline per env id."""
+        first: dict[str, RunConfig] = {}
+        for run in runs:
+            other = first.setdefault(run.env_id, run)
+            if run.env_kwargs == other.env_kwargs or run.seed != other.seed:
+                continue  # one problem per algorithm, not per seed
+            self.problem(
+                f"algorithms.{run.name}",
+                _env_kwargs_key(algorithms.get(run.name), run.env_id),
+                f"env_kwargs {run.env_kwargs!r} for {run.env_id}, but algorithms.{other.name} "
+                f"runs it with {other.env_kwargs!r}: a runs folder normalizes each env by one "
+                "random-policy baseline, measured with one env_kwargs; give these runs the same "
+                "env_kwargs, or put them in another spec with another runs_dir",
+            )
+        return {env_id: run.env_kwargs for env_id, run in first.items()}
+
     # The whole file --------------------------------------------------------------------------
 
     def check(self, runs_dir: str | Path | None) -> Spec:
@@ -498,6 +532,7 @@ class _Checker:
         # leaves complete comparisons on the first tasks rather than one algorithm everywhere.
         names = list(algorithms)
         runs.sort(key=lambda r: (env_ids.index(r.env_id), seeds.index(r.seed), names.index(r.name)))
+        env_kwargs = self.env_kwargs(runs, algorithms)
         if runs_dir is None:
             runs_dir = data.get("runs_dir", DEFAULT_RUNS_ROOT / name)
             if not isinstance(runs_dir, str | Path):
@@ -513,7 +548,21 @@ class _Checker:
             env_ids=tuple(env_ids),
             baseline_episodes=baselines["episodes"],
             max_retries=int(max_retries),
+            env_kwargs=env_kwargs,
         )
+
+
+def _env_kwargs_key(value: Any, env_id: str) -> str:
+    """The key of an algorithm entry that gives ``env_id`` its env_kwargs."""
+    value = value if isinstance(value, Mapping) else {}
+    extra = value.get("env_overrides")
+    item = extra.get(env_id) if isinstance(extra, Mapping) else None
+    if isinstance(item, Mapping) and "env_kwargs" in item:
+        return f"env_overrides.{env_id}.env_kwargs"
+    overrides = value.get("overrides")
+    if isinstance(overrides, Mapping) and "env_kwargs" in overrides:
+        return "overrides.env_kwargs"
+    return "config"  # the config entry's, or none
 
 
 def load_spec(path: str | Path, runs_dir: str | Path | None = None) -> Spec:
