@@ -17,7 +17,11 @@ CONTROL_TIMESTEP = 0.02  # two 0.01 s physics steps per action; 1000 steps are 2
 #: The benchmark's reward: +0.1 for each step with the hand inside the goal region.
 REWARD_IN_GOAL = 0.1
 #: Radius (m) of the goal region, a sphere around the goal's centre; the arm is 1 m long.
-GOAL_RADIUS = 0.1
+#: Unity's Reacher (the sources' env) scales its goal sphere by 5 (radius 2.5) on an arm of 12
+#: (links 8 and 4: the start observation puts their centres 4 and 10 below the shoulder), so its
+#: goal is 0.21 of the reach; 0.2 keeps that ratio here. A 0.1 m goal (the first version) is
+#: touched so rarely by chance that the sources' DDPG earns 0.3 by episode 200 (BENCHMARKS.md).
+GOAL_RADIUS = 0.2
 # The goal circles the shoulder's vertical axis; every point of its path is within reach.
 GOAL_ORBIT_RADIUS = (0.4, 0.7)  # m
 GOAL_HEIGHT = (0.2, 0.6)  # m above the shoulder
@@ -39,7 +43,9 @@ class ArmReacher(Task):
 
     def __init__(self, goal_radius: float = GOAL_RADIUS) -> None:
         if not (math.isfinite(goal_radius) and goal_radius > 0):
-            raise ValueError(f"goal_radius must be a positive number of metres, got {goal_radius!r}")
+            raise ValueError(
+                f"goal_radius must be a positive number of metres, got {goal_radius!r}"
+            )
         self.goal_radius = float(goal_radius)
         self._in_goal = Tolerance((0.0, self.goal_radius))  # the indicator of the goal sphere
         # radius, height, angular speed, phase at t = 0, as Python floats: numpy scalars would
@@ -125,10 +131,11 @@ class ArmReacherEnv(MujocoTaskEnv):
 
     The Reacher benchmark of seeds 003 and 004 (SPEC section 5) on our own model: two links of
     0.5 m, a shoulder of two hinges (yaw about the vertical, pitch) and an elbow of two hinges
-    (pitch, roll), no gravity. The goal, a sphere of radius 0.1 m, circles the shoulder's
-    vertical axis at constant speed. Registered as ``ddpg_envs/ArmReacher-v0``;
-    ``gym.make_vec("ddpg_envs/ArmReacher-v0", num_envs=20)`` gives the 20-arm version (each arm
-    its own env and goal), and :func:`solved` tells whether a score history solves it.
+    (pitch, roll), no gravity. The goal, a sphere of radius 0.2 m (Unity's 0.21 of the reach),
+    circles the shoulder's vertical axis at constant speed. Registered as
+    ``ddpg_envs/ArmReacher-v0``; ``gym.make_vec("ddpg_envs/ArmReacher-v0", num_envs=20)`` gives
+    the 20-arm version (each arm its own env and goal), and :func:`solved` tells whether a score
+    history solves it.
 
     ## Action space
     ``Box(-1, 1, (4,), float32)``: torques on shoulder yaw, shoulder pitch, elbow pitch and
@@ -150,10 +157,11 @@ class ArmReacherEnv(MujocoTaskEnv):
     | 32    | goal angular speed about the vertical axis (sign = direction)| rad/s |
 
     ## Rewards (per step, 0 or 0.1)
-    ``0.1 * tolerance(d, bounds=(0, 0.1))``: +0.1 for each step that the hand is within 0.1 m
-    of the goal's centre, the benchmark's reward (so no action cost, unlike the other tasks of
-    the suite: the benchmark's scores stay comparable). The best episode scores 100; "solved"
-    is an average of 30. ``info`` has ``in_goal`` (0 or 1) and ``hand_to_goal`` (m).
+    ``0.1 * tolerance(d, bounds=(0, goal_radius))``: +0.1 for each step that the hand is within
+    ``goal_radius`` (0.2 m) of the goal's centre, the benchmark's reward (so no action cost,
+    unlike the other tasks of the suite: the benchmark's scores stay comparable). The best
+    episode scores 100; "solved" is an average of 30. ``info`` has ``in_goal`` (0 or 1) and
+    ``hand_to_goal`` (m).
 
     ## Starting state
     Shoulder yaw ``U(-pi, pi)``, shoulder and elbow pitch ``U(-1, 1)`` rad, elbow roll
@@ -169,6 +177,7 @@ class ArmReacherEnv(MujocoTaskEnv):
     - ``render_mode``: ``None``, ``"rgb_array"`` or ``"human"`` (needs a display).
     - ``width``, ``height`` (480): image size for ``"rgb_array"``.
     - ``camera`` (``"fixed"``): a view of the whole workspace from the front, above.
+    - ``goal_radius`` (0.2): metres; the drawn goal sphere has this radius too.
     """
 
     def __init__(

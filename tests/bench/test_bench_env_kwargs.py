@@ -66,7 +66,7 @@ def test_the_baseline_is_measured_with_the_env_kwargs(tmp_path: Path) -> None:
 
 
 def test_arm_reacher_baseline_uses_the_goal_radius() -> None:
-    # 2 episodes of 1000 steps: the default 0.1 m sphere is rarely reached at random, a 0.5 m
+    # 2 episodes of 1000 steps: the default 0.2 m sphere is seldom reached at random, a 0.5 m
     # one often (+0.1 per step inside).
     default = random_policy_returns("ddpg_envs/ArmReacher-v0", 2)
     wide = random_policy_returns("ddpg_envs/ArmReacher-v0", 2, env_kwargs={"goal_radius": 0.5})

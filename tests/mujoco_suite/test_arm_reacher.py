@@ -128,3 +128,17 @@ def test_solved_helper_on_made_up_histories():
         solved(np.zeros((2, 2, 2)))
     with pytest.raises(ValueError, match="finite"):
         solved([np.nan] * 100)
+
+
+def test_goal_radius_is_a_knob_that_the_reward_and_the_drawn_sphere_follow():
+    assert ArmReacherEnv().task.goal_radius == GOAL_RADIUS == 0.2
+    env = ArmReacherEnv(goal_radius=0.05)
+    hand = hand_at(env, (0.3, 0.7, 0.9, 0.1))
+    model = env.physics.model
+    assert model.geom_size[model.geom("goal").id, 0] == 0.05
+    for offset, expected in ((0.045, 0.1), (0.055, 0.0)):
+        env.physics.data.mocap_pos[0] = hand + np.array([0.0, offset, 0.0])
+        assert env.task.reward(env.physics, np.zeros(4))[0] == expected
+    for bad in (0.0, -0.1, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="goal_radius"):
+            ArmReacherEnv(goal_radius=bad)

@@ -49,7 +49,7 @@
     </body>
 
     <body name="goal" mocap="true" pos="0.5 0 0.4">
-      <geom name="goal" type="sphere" size="0.1" material="goal" contype="0" conaffinity="0"/>
+      <geom name="goal" type="sphere" size="0.2" material="goal" contype="0" conaffinity="0"/>
       <site name="goal" size="0.01"/>
     </body>
   </worldbody>
