@@ -19,8 +19,9 @@ REWARD_IN_GOAL = 0.1
 #: Radius (m) of the goal region, a sphere around the goal's centre; the arm is 1 m long.
 #: Unity's Reacher (the sources' env) scales its goal sphere by 5 (radius 2.5) on an arm of 12
 #: (links 8 and 4: the start observation puts their centres 4 and 10 below the shoulder), so its
-#: goal is 0.21 of the reach; 0.2 keeps that ratio here. A 0.1 m goal (the first version) is
-#: touched so rarely by chance that the sources' DDPG earns 0.3 by episode 200 (BENCHMARKS.md).
+#: goal is 0.21 of the reach; 0.2 keeps that ratio here. With the first version's 0.1 m, the
+#: sources' DDPG averaged 0.35 over episodes 101-200, against 4.4 with 0.2 m (seed 0;
+#: BENCHMARKS.md, "The 20-arm Reacher's solved mark").
 GOAL_RADIUS = 0.2
 # The goal circles the shoulder's vertical axis; every point of its path is within reach.
 GOAL_ORBIT_RADIUS = (0.4, 0.7)  # m
