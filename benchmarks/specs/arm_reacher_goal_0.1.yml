@@ -16,5 +16,5 @@ envs: [ddpg_envs/ArmReacher-v0]
 seeds: [0]
 budget: 10000000
 eval: {every: 200000, episodes: 5}
-baselines: {episodes: 20}
+baselines: {episodes: 200}
 episode_log: true
