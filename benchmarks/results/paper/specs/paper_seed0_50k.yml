@@ -1,0 +1,20 @@
+# First pass of benchmarks/specs/paper.yml (issue 12, item 4): seed 0 of every task at 50k
+# steps, so that every task gets its three-algorithm comparison before any gets a second seed.
+# The same 11 tasks as paper.yml (paper-lowdim and the two Jenga ids), in another order.
+# Same runs_dir and settings as paper.yml; running paper.yml afterwards extends these runs to
+# its budgets and adds seed 1.
+name: paper
+runs_dir: benchmarks/results/paper
+algorithms:
+  ddpg_paper: {}
+  td3: {}
+  sac: {}
+# Order: the tasks with no learning evidence yet first (the harness runs env by env).
+envs: [ddpg_envs/CartpoleSwingup-v0, ddpg_envs/Jenga-v0, ddpg_envs/JengaTarget-v0,
+       ddpg_envs/Gripper-v0, ddpg_envs/GripperRandom-v0, ddpg_envs/Walker-v0,
+       ddpg_envs/Cheetah-v0, ddpg_envs/HardCheetah-v0, ddpg_envs/Reacher-v0,
+       ddpg_envs/FixedReacher-v0, ddpg_envs/CartpoleBalance-v0]
+seeds: [0]
+budget: 50000
+eval: {every: 5000, episodes: 5}
+baselines: {episodes: 100}
