@@ -38,7 +38,7 @@ from matplotlib.figure import Figure
 
 from ddpg_sb3.bench import episodes as episode_scores
 from ddpg_sb3.bench.aggregate import aggregate_table, mean_band, performance_profiles
-from ddpg_sb3.bench.baselines import random_baselines, runs_env_kwargs
+from ddpg_sb3.bench.baselines import runs_env_kwargs
 from ddpg_sb3.bench.results import (
     BEST_RUN,
     PLANNER,
@@ -436,12 +436,8 @@ def write_report(
     evaluations, runs = load_runs(runs_dir)
     if evaluations.empty:
         raise ValueError(f"no evaluations under {runs_dir} (no */*/seed_*/evaluations.csv)")
-    # Random baselines not cached yet are measured with the env_kwargs of the runs (cached ones
-    # are checked against them) before the normalizer reads them.
     env_kwargs = runs_env_kwargs(runs_dir / folder for folder in runs["folder"])
-    env_ids = sorted(evaluations["env"].unique())
-    random_baselines(env_ids, runs_dir / "baselines", baseline_episodes, env_kwargs)
-    normalize = normalizer(evaluations, runs_dir / "baselines", baseline_episodes)
+    normalize = normalizer(evaluations, runs_dir / "baselines", baseline_episodes, env_kwargs)
     scores = final_scores(evaluations, normalize)
     evaluations.to_csv(out / "evaluations.csv", index=False)
     scores.to_csv(out / "scores.csv", index=False)

@@ -9,7 +9,9 @@ evaluation return any run of the folder reached on the task (so 1 = the best run
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -93,12 +95,16 @@ class Normalizer:
 
 
 def normalizer(
-    evaluations: pd.DataFrame, baselines_dir: Path, baseline_episodes: int
+    evaluations: pd.DataFrame,
+    baselines_dir: Path,
+    baseline_episodes: int,
+    env_kwargs: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> Normalizer:
     """The normalization of every env in ``evaluations`` (random baselines not cached yet are
-    measured here, with ``baseline_episodes`` episodes)."""
+    measured here, with ``baseline_episodes`` episodes and the runs' ``env_kwargs``; cached
+    ones are checked against them, see :func:`~ddpg_sb3.bench.baselines.random_baselines`)."""
     env_ids = sorted(evaluations["env"].unique())
-    records = random_baselines(env_ids, baselines_dir, baseline_episodes)
+    records = random_baselines(env_ids, baselines_dir, baseline_episodes, env_kwargs)
     planner = planner_returns(env_ids)
     best = evaluations.groupby("env")["return"].max()
     reference, source = {}, {}
