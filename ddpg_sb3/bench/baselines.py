@@ -1,5 +1,6 @@
 """Reference returns that normalize scores: the uniform-random policy's (score 0) and the
-reference planner's (score 1, the paper's iLQG with the true dynamics).
+reference planner's (score 1: the paper's iLQG with the true dynamics, or a sampling planner
+where iLQG fails on contacts; ``ddpg_envs.planning`` says which).
 
 The random policy's return is measured here (``episodes`` episodes, cached per env by
 :class:`~ddpg_sb3.bench.store.BaselineCache`) on the env the runs train on: ``gym.make`` with the
@@ -160,9 +161,31 @@ def _state_id(env_id: str) -> str:
     return env_id
 
 
+# What the report calls each planner of ``reference_scores()`` (its ``"planner"`` field).
+PLANNER_NAMES = {"ilqg": "iLQG planner", "sampling": "sampling planner"}
+
+
 def planner_returns(env_ids: Iterable[str]) -> dict[str, float]:
     """Env id -> the reference planner's mean return, for the ids it has scored (a pixel id
     takes its task's score); empty where ``ddpg_envs.planning`` has no ``reference_scores()``."""
+    return {
+        env_id: float(entry["mean"] if isinstance(entry, Mapping) else entry)
+        for env_id, entry in _planner_entries(env_ids).items()
+    }
+
+
+def planner_names(env_ids: Iterable[str]) -> dict[str, str]:
+    """Env id -> which planner scored it ("iLQG planner", "sampling planner"; "planner" where
+    the stored score does not say), for the ids :func:`planner_returns` has a score for."""
+    names = {}
+    for env_id, entry in _planner_entries(env_ids).items():
+        kind = entry.get("planner") if isinstance(entry, Mapping) else None
+        names[env_id] = PLANNER_NAMES.get(str(kind), f"{kind} planner" if kind else "planner")
+    return names
+
+
+def _planner_entries(env_ids: Iterable[str]) -> dict[str, Any]:
+    """Env id -> its stored planner score (a mapping with ``"mean"``, or a number)."""
     try:
         from ddpg_envs.planning import reference_scores  # type: ignore[attr-defined]
     except ImportError:
@@ -172,7 +195,6 @@ def planner_returns(env_ids: Iterable[str]) -> dict[str, float]:
     for env_id in env_ids:
         for candidate in (env_id, _state_id(env_id)):
             if candidate in scores:
-                entry = scores[candidate]  # {"mean": ..., "std": ..., ...} or a number
-                found[env_id] = float(entry["mean"] if isinstance(entry, Mapping) else entry)
+                found[env_id] = scores[candidate]
                 break
     return found

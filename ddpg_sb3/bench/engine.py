@@ -141,6 +141,10 @@ def _format_steps(steps: float) -> str:
     return f"{steps / 1000:.1f}k" if steps >= 1000 else f"{steps:.0f}"
 
 
+# progress.json statuses of a run that holds a worker: setting up (env, checkpoint), training.
+ACTIVE = ("starting", "running")
+
+
 class Progress:
     """The live progress line: runs done / running / failed / queued, and steps per second
     (from each running run's ``progress.json``)."""
@@ -156,7 +160,7 @@ class Progress:
         running, rates = [], []
         for key in sorted(pending):
             info = RunStore(self.states[key].folder).progress()
-            if info and info.get("status") == "running" and info.get("updated", 0) >= self.start:
+            if info and info.get("status") in ACTIVE and info.get("updated", 0) >= self.start:
                 running.append((key, info))
                 rates.append(info.get("steps_per_s", 0.0))
         elapsed = time.strftime("%H:%M:%S", time.gmtime(time.time() - self.start))
@@ -170,6 +174,8 @@ class Progress:
         details = [
             f"{key} {_format_steps(info['step'])}/{_format_steps(info['budget'])} "
             f"{info.get('steps_per_s', 0):.0f}/s"
+            if "step" in info
+            else f"{key} starting"
             for key, info in running[:4]
         ]
         return " | ".join(parts) + (" | " + "; ".join(details) if details else "")

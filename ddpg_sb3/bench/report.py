@@ -125,7 +125,7 @@ def plot_curves(
             color="black",
             ls="--",
             lw=0.8,
-            label=normalize.source[env_id],
+            label=normalize.label[env_id],
         )
         paths[str(env_id)] = _save_figure(
             fig,
@@ -256,7 +256,7 @@ def returns_lines(scores: pd.DataFrame, normalize: Normalizer) -> list[str]:
                 f"{np.mean(values):.1f} ± {np.std(values):.1f}",
                 f"{np.max(values):.1f}",
                 f"{normalize.random[str(env_id)]:.1f}",
-                f"{normalize.reference[str(env_id)]:.1f} ({normalize.source[str(env_id)]})",
+                f"{normalize.reference[str(env_id)]:.1f} ({normalize.label[str(env_id)]})",
             ]
         )
     header = ["env", "algorithm", "final return (mean ± std)", "best", "random", "score-1 return"]
@@ -307,10 +307,11 @@ def normalization_lines(normalize: Normalizer) -> list[str]:
         "the runs folder; the return of each task is in the final-returns table).",
         "",
     ]
-    if planner:
+    for name in sorted({normalize.label[e] for e in planner}):
+        envs = [e for e in planner if normalize.label[e] == name]
         lines.append(
-            "*reference* = the iLQG planner's return (`ddpg_envs.planning.reference_scores()`) "
-            f"for {', '.join(_short(e) for e in planner)}."
+            f"*reference* = the {name}'s return (`ddpg_envs.planning.reference_scores()`) "
+            f"for {', '.join(_short(e) for e in envs)}."
         )
     if best:
         lines.append(

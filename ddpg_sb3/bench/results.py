@@ -1,8 +1,8 @@
 """The evaluations of a runs folder as tables, and their normalization.
 
 Score of a return ``R`` on a task: ``(R - random) / (reference - random)``, the paper's
-normalization (uniform-random policy = 0, iLQG planner with the true dynamics = 1). The
-reference is the planner's return where ``ddpg_envs.planning`` provides it, else the best
+normalization (uniform-random policy = 0, the reference planner with the true dynamics = 1).
+The reference is the planner's return where ``ddpg_envs.planning`` provides it, else the best
 evaluation return any run of the folder reached on the task (so 1 = the best run here).
 """
 
@@ -17,11 +17,11 @@ import numpy as np
 import pandas as pd
 
 from ddpg_envs import registry
-from ddpg_sb3.bench.baselines import planner_returns, random_baselines
+from ddpg_sb3.bench.baselines import planner_names, planner_returns, random_baselines
 from ddpg_sb3.bench.episodes import EPISODE_COLUMNS
 from ddpg_sb3.bench.store import CSV_COLUMNS, RunStore
 
-PLANNER, BEST_RUN = "iLQG planner", "best run here"
+PLANNER, BEST_RUN = "planner", "best run here"
 
 
 def load_runs(runs_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -79,12 +79,14 @@ def load_episodes(runs_dir: str | Path) -> pd.DataFrame:
 @dataclasses.dataclass(frozen=True)
 class Normalizer:
     """Per-env returns of score 0 (random policy) and 1 (reference), and what the reference
-    is (:data:`PLANNER` or :data:`BEST_RUN`)."""
+    is (``source``: :data:`PLANNER` or :data:`BEST_RUN`; ``label``: its name in the report,
+    e.g. "iLQG planner" or "sampling planner")."""
 
     random: dict[str, float]
     reference: dict[str, float]
     source: dict[str, str]
     random_episodes: dict[str, int]
+    label: dict[str, str]
 
     def __call__(self, env_id: str, returns: np.ndarray | float) -> np.ndarray:
         low, high = self.random[env_id], self.reference[env_id]
@@ -105,19 +107,22 @@ def normalizer(
     ones are checked against them, see :func:`~ddpg_sb3.bench.baselines.random_baselines`)."""
     env_ids = sorted(evaluations["env"].unique())
     records = random_baselines(env_ids, baselines_dir, baseline_episodes, env_kwargs)
-    planner = planner_returns(env_ids)
+    planner, names = planner_returns(env_ids), planner_names(env_ids)
     best = evaluations.groupby("env")["return"].max()
-    reference, source = {}, {}
+    reference, source, label = {}, {}, {}
     for env_id in env_ids:
         if env_id in planner:
             reference[env_id], source[env_id] = planner[env_id], PLANNER
+            label[env_id] = names.get(env_id, PLANNER)
         else:
             reference[env_id], source[env_id] = float(best[env_id]), BEST_RUN
+            label[env_id] = BEST_RUN
     return Normalizer(
         random={e: float(r["mean"]) for e, r in records.items()},
         reference=reference,
         source=source,
         random_episodes={e: int(r["episodes"]) for e, r in records.items()},
+        label=label,
     )
 
 

@@ -405,6 +405,9 @@ def _execute(run: RunConfig, store: RunStore, command: str | None) -> dict[str, 
             + "; ".join(run.differences(recorded["config"]))
         )
     store.write_config(run.record(), command or command_line())
+    # Building the env and loading a checkpoint (with its replay buffer) can take a minute
+    # before training reports "running": the progress line counts the run meanwhile.
+    store.write_progress({"status": "starting", "budget": run.budget})
     with store.logging_to_file():
         try:
             return train(run, store)

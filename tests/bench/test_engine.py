@@ -100,3 +100,23 @@ def test_a_failing_run_is_reported_and_the_others_finish(
     assert list(result.failed) == [spec.runs[1].key]
     assert "Traceback" in Path(result.failed[spec.runs[1].key]).read_text()
     assert f"FAILED {spec.runs[1].key}" in out.getvalue()
+
+
+def test_the_progress_line_counts_runs_that_are_still_setting_up(
+    pendulum_spec: Callable[..., Path],
+) -> None:
+    from ddpg_sb3.bench.engine import Progress
+
+    spec = load_spec(pendulum_spec(budget=1000, seeds=3))
+    states = plan(spec)
+    progress = Progress(states, io.StringIO())
+    training, starting, queued = (s.run.key for s in states)
+    for key in (training, starting):
+        (spec.runs_dir / key).mkdir(parents=True)
+    RunStore(spec.runs_dir / training).write_progress(
+        {"status": "running", "step": 400, "budget": 1000, "steps_per_s": 80.0}
+    )
+    RunStore(spec.runs_dir / starting).write_progress({"status": "starting", "budget": 1000})
+    line = progress.line({training, starting, queued})
+    assert "0/3 done | 2 running | 0 failed | 1 queued | 80 steps/s" in line
+    assert f"{training} 400/1.0k 80/s" in line and f"{starting} starting" in line

@@ -128,10 +128,12 @@ def test_planner_scores_replace_the_best_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(results, "planner_returns", lambda env_ids: {SWINGUP: 850.0})
+    monkeypatch.setattr(results, "planner_names", lambda env_ids: {SWINGUP: "iLQG planner"})
     runs_dir = tmp_path / "runs"
     write_runs(runs_dir, unfinished=("td3", SWINGUP, 1))
     text = write_report(runs_dir, reps=100).read_text()
     assert "iLQG planner's return" in text and "for CartpoleSwingup-v0" in text
+    assert "| 850.0 (iLQG planner) |" in text
     # (600 - 100) / 750 and (1100 - 100) / 750.
     assert table_row(text, "cartpole", "### ddpg_paper")[1:4] == ["1.000", "0.844", "1.333"]
     assert "1 run(s) have not reached their budget" in text
@@ -214,3 +216,32 @@ def test_planner_scores_are_read_from_ddpg_envs_planning(monkeypatch: pytest.Mon
     found = planner_returns([SWINGUP, SWINGUP_PIXELS, JENGA, "ddpg_envs/Walker-v0"])
     # A pixel id takes its task's score; an id the planner has not scored has none.
     assert found == {SWINGUP: 850.0, SWINGUP_PIXELS: 850.0, JENGA: -40.0}
+
+
+def test_each_planner_score_is_labelled_with_its_planner(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import sys
+    import types
+
+    from ddpg_sb3.bench.baselines import planner_names
+
+    fake = types.ModuleType("ddpg_envs.planning")
+    fake.reference_scores = lambda: {  # type: ignore[attr-defined]
+        SWINGUP: {"mean": 850.0, "planner": "ilqg"},
+        JENGA: {"mean": -40.0, "planner": "sampling"},
+        "ddpg_envs/Walker-v0": 400.0,  # a bare number does not say which planner
+    }
+    monkeypatch.setitem(sys.modules, "ddpg_envs.planning", fake)
+    names = planner_names([SWINGUP, SWINGUP_PIXELS, JENGA, "ddpg_envs/Walker-v0"])
+    assert names == {
+        SWINGUP: "iLQG planner",
+        SWINGUP_PIXELS: "iLQG planner",
+        JENGA: "sampling planner",
+        "ddpg_envs/Walker-v0": "planner",
+    }
+    runs_dir = tmp_path / "runs"
+    write_runs(runs_dir)
+    text = write_report(runs_dir, reps=100).read_text()
+    assert "| -40.0 (sampling planner) |" in text and "| 850.0 (iLQG planner) |" in text
+    assert "the sampling planner's return (`ddpg_envs.planning.reference_scores()`) for " in text
