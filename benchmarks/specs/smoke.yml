@@ -5,10 +5,11 @@
 name: smoke
 runs_dir: benchmarks/results/smoke
 algorithms:
+  # zoo_configs/ starts learning at 10k steps, past this budget: start at 1k so that the
+  # smoke also trains (and checkpoints an updated model) for 2k steps.
   ddpg_paper:
-    overrides: {buffer_size: 10000}
+    overrides: {buffer_size: 10000, learning_starts: 1000}
   td3:
-    # zoo_configs/td3.yml starts learning at 10k steps, past this budget.
     overrides: {buffer_size: 10000, learning_starts: 1000}
 envs: [ddpg_envs/CartpoleBalance-v0, ddpg_envs/CartpoleSwingup-v0]
 seeds: 2
