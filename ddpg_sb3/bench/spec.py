@@ -48,12 +48,16 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
+import functools
+import inspect
+import json
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import yaml
+from gymnasium.envs.registration import load_env_creator
 from rl_zoo3.utils import ALGOS, EnvironmentName
 
 from ddpg_envs import registry
@@ -113,6 +117,31 @@ class SpecError(ValueError):
 
 # Identity keys that run folders written before they existed lack, with the value they had.
 IDENTITY_DEFAULTS: dict[str, Any] = {"episode_log": False}
+# Identity keys that such folders lack with no known value: not compared where not recorded.
+UNRECORDED_IDENTITY = frozenset({"env_settings"})
+
+
+@functools.cache
+def _env_settings(env_id: str, env_kwargs_json: str) -> dict[str, Any]:
+    spec = gym.spec(env_id)
+    entry_point = spec.entry_point
+    if isinstance(entry_point, str):
+        entry_point = load_env_creator(entry_point)
+    parameters = inspect.signature(entry_point).parameters.values()
+    settings = {p.name: p.default for p in parameters if p.default is not inspect.Parameter.empty}
+    settings.update(spec.kwargs, **json.loads(env_kwargs_json))
+    inner = settings.get("env_id")  # a wrapper's env (pixels): its settings too
+    if isinstance(inner, str) and inner in gym.registry:
+        settings["env"] = _env_settings(inner, "{}")
+    # As run.json will read it back (tuples as lists), so that a record compares equal.
+    return json.loads(json.dumps(settings, sort_keys=True, default=repr))
+
+
+def env_settings(env_id: str, env_kwargs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Every constructor argument the env ``env_id`` is built with: the entry point's defaults,
+    then the registered kwargs, then ``env_kwargs`` (a wrapper's env nested under ``"env"``).
+    A run folder records them, so that changing an env's default is seen before a resume."""
+    return _env_settings(env_id, json.dumps(dict(env_kwargs or {}), sort_keys=True))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -169,22 +198,30 @@ class RunConfig:
             "eval_episodes": self.eval_episodes,
             "hyperparams": self.hyperparams,
             "episode_log": self.episode_log,
+            "env_settings": env_settings(self.env_id, self.env_kwargs),
         }
 
     def differences(self, record: Mapping[str, Any]) -> list[str]:
         """How a run folder's recorded configuration differs from this one, in the keys that
         must not change (empty when the folder can be resumed with this configuration). Keys
-        newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`)."""
+        newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`) or,
+        without one, are not compared (:data:`UNRECORDED_IDENTITY`)."""
         return [
             f"{key}: {record.get(key, IDENTITY_DEFAULTS.get(key))!r} in the folder, {value!r} "
             "in the spec"
             for key, value in self.identity().items()
-            if record.get(key, IDENTITY_DEFAULTS.get(key)) != value
+            if not (key in UNRECORDED_IDENTITY and key not in record)
+            and record.get(key, IDENTITY_DEFAULTS.get(key)) != value
         ]
 
     def record(self) -> dict[str, Any]:
         """The run's configuration as written to its folder."""
-        return {**dataclasses.asdict(self), "key": self.key, "eval_seed": self.eval_seed}
+        return {
+            **dataclasses.asdict(self),
+            "key": self.key,
+            "eval_seed": self.eval_seed,
+            "env_settings": env_settings(self.env_id, self.env_kwargs),
+        }
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -191,3 +192,45 @@ def test_episode_log_is_checked_and_old_folders_resume_without_it(
     # ... and not with one, which would number its episodes from the resume.
     (difference,) = logged.differences(old)
     assert difference.startswith("episode_log: False in the folder, True in the spec")
+
+
+def test_a_run_records_its_env_settings_and_a_changed_env_default_is_refused(
+    write_yaml: Callable[[str, Any], Path], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from ddpg_envs.mujoco.arm_reacher import ArmReacherEnv
+    from ddpg_sb3.bench import spec as spec_module
+
+    base = {"algorithms": {"td3": {}}, "envs": ["ddpg_envs/ArmReacher-v0"]}
+    (run,) = load_spec(write_yaml("arm.yml", base)).runs
+    recorded = run.record()
+    # The constructor's defaults and the registered kwargs, as JSON reads them back.
+    assert recorded["env_settings"]["goal_radius"] == 0.2
+    assert run.differences(recorded) == []
+    # A folder written before the key existed resumes: nothing to compare it with.
+    assert run.differences({k: v for k, v in recorded.items() if k != "env_settings"}) == []
+
+    # The env's default changes under a recorded folder (as goal_radius did, 0.1 -> 0.2).
+    signature = inspect.signature(ArmReacherEnv)
+    changed = signature.replace(
+        parameters=[
+            p.replace(default=0.1) if p.name == "goal_radius" else p
+            for p in signature.parameters.values()
+        ]
+    )
+    monkeypatch.setattr(ArmReacherEnv, "__signature__", changed, raising=False)
+    spec_module._env_settings.cache_clear()
+    (difference,) = run.differences(recorded)
+    assert difference.startswith("env_settings: {") and "'goal_radius': 0.1" in difference
+    # Pinning the recorded value in env_kwargs resumes the folder again.
+    pinned = {**base, "algorithms": {"td3": {"overrides": {"env_kwargs": {"goal_radius": 0.2}}}}}
+    (run_pinned,) = load_spec(write_yaml("pinned.yml", pinned)).runs
+    assert [d for d in run_pinned.differences(recorded) if d.startswith("env_settings")] == []
+    spec_module._env_settings.cache_clear()
+
+
+def test_a_pixel_env_records_the_settings_of_the_env_it_renders() -> None:
+    from ddpg_sb3.bench.spec import env_settings
+
+    settings = env_settings("ddpg_envs/FixedReacherPixels-v0")
+    assert settings["env_id"] == "ddpg_envs/FixedReacher-v0" and settings["repeat"] == 3
+    assert settings["env"]["random_target"] is False
