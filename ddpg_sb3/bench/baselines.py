@@ -1,6 +1,6 @@
 """Reference returns that normalize scores: the uniform-random policy's (score 0) and the
 reference planner's (score 1: the paper's iLQG with the true dynamics, or a sampling planner
-where iLQG fails on contacts; ``ddpg_envs.planning`` says which).
+on the contact tasks where it plans better; ``ddpg_envs.planning`` says which).
 
 The random policy's return is measured here (``episodes`` episodes, cached per env by
 :class:`~ddpg_sb3.bench.store.BaselineCache`) on the env the runs train on: ``gym.make`` with the

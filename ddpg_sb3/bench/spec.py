@@ -121,27 +121,83 @@ IDENTITY_DEFAULTS: dict[str, Any] = {"episode_log": False}
 UNRECORDED_IDENTITY = frozenset({"env_settings"})
 
 
+def _without_env_kwargs(hyperparams: Any) -> Any:
+    if not isinstance(hyperparams, Mapping):
+        return hyperparams
+    return {k: v for k, v in hyperparams.items() if k != "env_kwargs"}
+
+
+def _entry_point_defaults(entry_point: Any) -> tuple[dict[str, Any], set[str]]:
+    """(defaults, names) of an entry point's keyword parameters. A class whose ``__init__``
+    takes ``**kwargs`` passes them on to its base (as ``JengaPlaceEnv`` to ``JengaEnv``), so
+    the base's defaults count too, down the MRO while each level takes ``**kwargs``."""
+    defaults: dict[str, Any] = {}
+    names: set[str] = set()
+    signatures = [inspect.signature(entry_point)]
+    if inspect.isclass(entry_point):
+        signatures += [inspect.signature(base.__init__) for base in entry_point.__mro__[1:-1]]
+    for level, signature in enumerate(signatures):
+        parameters = signature.parameters.values()
+        if level == 0:
+            names = {p.name for p in parameters if p.kind is not inspect.Parameter.VAR_KEYWORD}
+        for p in parameters:
+            if p.default is not inspect.Parameter.empty:
+                defaults.setdefault(p.name, p.default)
+        if all(p.kind is not inspect.Parameter.VAR_KEYWORD for p in parameters):
+            break
+    return defaults, names
+
+
 @functools.cache
 def _env_settings(env_id: str, env_kwargs_json: str) -> dict[str, Any]:
     spec = gym.spec(env_id)
     entry_point = spec.entry_point
     if isinstance(entry_point, str):
         entry_point = load_env_creator(entry_point)
-    parameters = inspect.signature(entry_point).parameters.values()
-    settings = {p.name: p.default for p in parameters if p.default is not inspect.Parameter.empty}
-    settings.update(spec.kwargs, **json.loads(env_kwargs_json))
-    inner = settings.get("env_id")  # a wrapper's env (pixels): its settings too
+    given = {**spec.kwargs, **json.loads(env_kwargs_json)}
+    defaults, names = _entry_point_defaults(entry_point)
+    settings = {**defaults, **given, "max_episode_steps": spec.max_episode_steps}
+    inner = given.get("env_id")  # a wrapper's env (pixels), made with the keys it passes on
     if isinstance(inner, str) and inner in gym.registry:
-        settings["env"] = _env_settings(inner, "{}")
+        passed_on = {k: v for k, v in given.items() if k not in names}
+        settings["env"] = _env_settings(inner, json.dumps(passed_on, sort_keys=True))
     # As run.json will read it back (tuples as lists), so that a record compares equal.
     return json.loads(json.dumps(settings, sort_keys=True, default=repr))
 
 
 def env_settings(env_id: str, env_kwargs: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """Every constructor argument the env ``env_id`` is built with: the entry point's defaults,
-    then the registered kwargs, then ``env_kwargs`` (a wrapper's env nested under ``"env"``).
-    A run folder records them, so that changing an env's default is seen before a resume."""
+    """Everything the env ``env_id`` is built with: the entry point's keyword defaults (and
+    its bases' where it passes ``**kwargs`` on), then the registered kwargs, then
+    ``env_kwargs``, and the time limit (``max_episode_steps``); a wrapper's env is nested under
+    ``"env"``, with the keys the wrapper passes on. A run folder records them, so that a
+    changed env default is seen before a resume. It is a fingerprint read from signatures, not
+    from a built env: what a wrapper sets on its env itself (the pixel wrapper's render mode and
+    frame size) is not in it; render-only arguments (``width``, ``height``) are."""
     return _env_settings(env_id, json.dumps(dict(env_kwargs or {}), sort_keys=True))
+
+
+def _flat(settings: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for key, value in settings.items():
+        if isinstance(value, Mapping):
+            flat.update(_flat(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def _settings_difference(recorded: Mapping[str, Any], current: Mapping[str, Any]) -> str:
+    """The env settings that differ, one ``key: folder -> spec`` each (nested keys dotted)."""
+    old, new = _flat(recorded), _flat(current)
+    missing = object()
+    changed = [
+        f"{key}: {old.get(key, missing)!r} -> {new.get(key, missing)!r}".replace(
+            repr(missing), "(absent)"
+        )
+        for key in sorted(set(old) | set(new))
+        if old.get(key, missing) != new.get(key, missing)
+    ]
+    return "env_settings differ (folder -> spec): " + ", ".join(changed)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -206,13 +262,24 @@ class RunConfig:
         must not change (empty when the folder can be resumed with this configuration). Keys
         newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`) or,
         without one, are not compared (:data:`UNRECORDED_IDENTITY`)."""
-        return [
-            f"{key}: {record.get(key, IDENTITY_DEFAULTS.get(key))!r} in the folder, {value!r} "
-            "in the spec"
-            for key, value in self.identity().items()
-            if not (key in UNRECORDED_IDENTITY and key not in record)
-            and record.get(key, IDENTITY_DEFAULTS.get(key)) != value
-        ]
+        identity = self.identity()
+        if "env_settings" in record:
+            # The settings say what env was built: env_kwargs that build the same env (say, an
+            # old default pinned after the default changed) are the same run.
+            identity["hyperparams"] = _without_env_kwargs(self.hyperparams)
+            record = {**record, "hyperparams": _without_env_kwargs(record.get("hyperparams"))}
+        found = []
+        for key, value in identity.items():
+            if key in UNRECORDED_IDENTITY and key not in record:
+                continue
+            recorded = record.get(key, IDENTITY_DEFAULTS.get(key))
+            if recorded == value:
+                continue
+            if key == "env_settings":
+                found.append(_settings_difference(recorded, value))
+            else:
+                found.append(f"{key}: {recorded!r} in the folder, {value!r} in the spec")
+        return found
 
     def record(self) -> dict[str, Any]:
         """The run's configuration as written to its folder."""
