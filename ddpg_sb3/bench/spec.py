@@ -189,13 +189,14 @@ def _flat(settings: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
 def _settings_difference(recorded: Mapping[str, Any], current: Mapping[str, Any]) -> str:
     """The env settings that differ, one ``key: folder -> spec`` each (nested keys dotted)."""
     old, new = _flat(recorded), _flat(current)
-    missing = object()
+
+    def shown(flat: dict[str, Any], key: str) -> str:
+        return repr(flat[key]) if key in flat else "(absent)"
+
     changed = [
-        f"{key}: {old.get(key, missing)!r} -> {new.get(key, missing)!r}".replace(
-            repr(missing), "(absent)"
-        )
+        f"{key}: {shown(old, key)} -> {shown(new, key)}"
         for key in sorted(set(old) | set(new))
-        if old.get(key, missing) != new.get(key, missing)
+        if key not in old or key not in new or old[key] != new[key]
     ]
     return "env_settings differ (folder -> spec): " + ", ".join(changed)
 
