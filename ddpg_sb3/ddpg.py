@@ -14,6 +14,11 @@ What it changes in SB3's ``DDPG`` (the project SPEC's section 6 lists the traps)
   (``target_batch_norm``, below);
 - ``critic_max_grad_norm``: clips the critic's gradient norm before its Adam step (not in the
   paper, whose default None keeps it off; the 20-arm Reacher recipe of seed 004 clips at 1);
+- ``actor_pre_tanh_l2``: an L2 penalty on the actor's pre-tanh outputs in its loss (not in the
+  paper, whose default 0 keeps it off). Why it exists: a tanh actor whose pre-activations grow
+  past ~5 has no gradient left (tanh' < 2e-4), so once saturated it stays saturated even where
+  the critic asks for smaller actions (measured on FixedReacher-v0 seed 1; BENCHMARKS.md, the
+  saturated-actor diagnosis). The penalty's gradient does not vanish there;
 - ``target_network=False``: the paper's ``cntrl`` ablation (replay and batch norm, no target
   network): the TD target uses the online networks, normalizing the next states as the targets
   would (``target_batch_norm``), without gradients and without updating their statistics;
@@ -172,6 +177,9 @@ class PaperDDPG(DDPG):
     :param critic_max_grad_norm: clip the critic's gradients to this total L2 norm before each
         of its optimizer steps (``torch.nn.utils.clip_grad_norm_``, in both update paths);
         None (default) is the paper's unclipped update
+    :param actor_pre_tanh_l2: weight of ``mean(u ** 2)`` in the actor loss, where ``u`` are the
+        actor's outputs before its tanh (over the minibatch and the action dimensions); 0
+        (default) is the paper's loss ``-mean Q(s, mu(s))``. The logged actor loss includes it.
     :param flush_denormal: flush denormal floats (< 1.2e-38) to zero during updates, for speed.
         ``torch.set_flush_denormal`` is process-wide and torch offers no way to read it back, so
         it stays on after the first update; False leaves torch's default alone.
@@ -220,6 +228,7 @@ class PaperDDPG(DDPG):
         warmup: str = paper.WARMUP,
         reward_scale: float = 1.0,
         critic_max_grad_norm: float | None = None,
+        actor_pre_tanh_l2: float = 0.0,
         flush_denormal: bool = True,
         fast_update: bool | None = None,
         tensorboard_log: str | None = None,
@@ -242,6 +251,10 @@ class PaperDDPG(DDPG):
             )
         if tau is not None and not 0.0 < tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1], got {tau}")
+        if not (np.isfinite(actor_pre_tanh_l2) and actor_pre_tanh_l2 >= 0):
+            raise ValueError(
+                f"actor_pre_tanh_l2 must be a finite number >= 0, got {actor_pre_tanh_l2}"
+            )
         _choice("recipe", recipe, tuple(RECIPES))
         policy_kwargs = {**RECIPES[recipe]["policy_kwargs"], **(policy_kwargs or {})}
         if not reward_scale > 0:
@@ -285,6 +298,7 @@ class PaperDDPG(DDPG):
         self.warmup = _choice("warmup", warmup, WARMUP)
         self.reward_scale = reward_scale
         self.critic_max_grad_norm = critic_max_grad_norm
+        self.actor_pre_tanh_l2 = actor_pre_tanh_l2
         self.flush_denormal = flush_denormal
         self.fast_update = fast_update
         # Pixel defaults (on load without an env the saved values replace these).
@@ -456,17 +470,27 @@ class PaperDDPG(DDPG):
             self.policy.set_training_mode(True)
 
     def _actor_loss(self, observations: th.Tensor) -> th.Tensor:
-        """-mean Q(s, mu(s)): the actor normalizes with (and updates) its batch statistics; the
-        critic normalizes as ``actor_loss_batch_norm`` says, without updating its statistics."""
+        """-mean Q(s, mu(s)), plus ``actor_pre_tanh_l2`` times the mean squared pre-tanh output:
+        the actor normalizes with (and updates) its batch statistics; the critic normalizes as
+        ``actor_loss_batch_norm`` says, without updating its statistics."""
+        if self.actor_pre_tanh_l2:
+            pre_tanh = self.actor.pre_tanh(observations)
+            actions = th.tanh(pre_tanh)
+        else:
+            actions = self.actor(observations)
         critic = self.critic
         if self.actor_loss_batch_norm == "running":
             critic.set_training_mode(False)
             try:
-                return -critic.q1_forward(observations, self.actor(observations)).mean()
+                loss = -critic.q1_forward(observations, actions).mean()
             finally:
                 critic.set_training_mode(True)
-        with critic.frozen_batch_norm_stats():
-            return -critic.q1_forward(observations, self.actor(observations)).mean()
+        else:
+            with critic.frozen_batch_norm_stats():
+                loss = -critic.q1_forward(observations, actions).mean()
+        if self.actor_pre_tanh_l2:
+            loss = loss + self.actor_pre_tanh_l2 * pre_tanh.square().mean()
+        return loss
 
     def _update_targets(self) -> None:
         """Soft update theta' <- tau theta + (1 - tau) theta', and the targets' running

@@ -301,6 +301,7 @@ class MultiSeedDDPG:
             "target_batch_norm",
             "actor_loss_batch_norm",
             "critic_max_grad_norm",
+            "actor_pre_tanh_l2",
             "warmup",
             "buffer_size",
             "flush_denormal",

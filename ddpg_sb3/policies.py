@@ -143,6 +143,14 @@ class PaperActor(BasePolicy):
     def forward(self, obs: th.Tensor) -> th.Tensor:
         return self.mu(self.extract_features(obs, self.features_extractor))
 
+    def pre_tanh(self, obs: th.Tensor) -> th.Tensor:
+        """The outputs before the final tanh (``forward`` is their tanh)."""
+        *body, _tanh = self.mu
+        features = self.extract_features(obs, self.features_extractor)
+        for layer in body:
+            features = layer(features)
+        return features
+
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         # DDPG's policy is deterministic: exploration noise is added by the algorithm.
         return self(observation)

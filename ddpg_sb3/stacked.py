@@ -386,6 +386,7 @@ class UpdateSettings:
     target_batch_norm: str
     actor_loss_batch_norm: str
     critic_max_grad_norm: float | None = None
+    actor_pre_tanh_l2: float = 0.0
 
     @classmethod
     def of(cls, model: Any) -> UpdateSettings:
@@ -397,6 +398,7 @@ class UpdateSettings:
             target_batch_norm=model.target_batch_norm,
             actor_loss_batch_norm=model.actor_loss_batch_norm,
             critic_max_grad_norm=model.critic_max_grad_norm,
+            actor_pre_tanh_l2=model.actor_pre_tanh_l2,
         )
 
 
@@ -436,6 +438,9 @@ class StackedUpdate:
     ) -> None:
         self.stacked = stacked
         self.actor_plan, self.critic_plan = actor_plan, critic_plan
+        # The actor without its tanh output, for actor_pre_tanh_l2's penalty.
+        assert actor_plan.steps[-1] == (ACTIVATION, th.tanh), "the actor ends in tanh"
+        self.actor_body_plan = dataclasses.replace(actor_plan, steps=actor_plan.steps[:-1])
         self.actor, self.critic = actor, critic
         self.actor_target, self.critic_target = actor_target, critic_target
         self.settings = settings
@@ -520,11 +525,20 @@ class StackedUpdate:
 
         # Actor step through the updated critic: the only pass that updates the actor's
         # running statistics; gradients for the actor only.
-        mu = forward(self.actor_plan, self.actor, observations, UPDATE, stacked)
+        if s.actor_pre_tanh_l2:
+            pre_tanh = forward(self.actor_body_plan, self.actor, observations, UPDATE, stacked)
+            mu = th.tanh(pre_tanh)
+        else:
+            mu = forward(self.actor_plan, self.actor, observations, UPDATE, stacked)
         critic_mode = BATCH if s.actor_loss_batch_norm == "batch" else RUNNING
         actor_losses = -self._means(
             forward(self.critic_plan, self.critic, observations, critic_mode, stacked, mu)
         )
+        if s.actor_pre_tanh_l2:
+            # Each agent's mean over its minibatch and action dimensions.
+            squares = pre_tanh.square()
+            penalty = squares.mean((1, 2)) if stacked else squares.mean()
+            actor_losses = actor_losses + s.actor_pre_tanh_l2 * penalty
         grads = th.autograd.grad(self._total(actor_losses), self.actor.params)
         with th.no_grad():
             for group in actor_optim:
