@@ -457,8 +457,8 @@ def write_report(
     ]
     if len(unfinished):
         lines += [
-            f"**{len(unfinished)} run(s) have not reached their budget**; their last evaluation "
-            "stands in for the final one: "
+            f"**{len(unfinished)} run(s) have not reached their budget**; each task's seeds are "
+            "scored at the last step all of them reached: "
             + ", ".join(
                 f"{r.folder} ({r.last_step:,}/{r.budget:,})" for r in unfinished.itertuples()
             )
@@ -469,7 +469,8 @@ def write_report(
     lines += [
         "## Table 1 layout",
         "",
-        "Normalized final score, mean over seeds (av) and best seed (best); *paper* is the "
+        "Normalized final score (each run at the last step every seed of its algorithm reached "
+        "on the task), mean over seeds (av) and best seed (best); *paper* is the "
         "DDPG paper's Table 1 (5 seeds, at most 2.5M steps, planner-normalized). Steps are "
         "agent steps (a pixel step is 3 simulator steps).",
         "",

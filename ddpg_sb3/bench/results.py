@@ -127,8 +127,15 @@ def normalizer(
 
 
 def final_scores(evaluations: pd.DataFrame, normalize: Normalizer) -> pd.DataFrame:
-    """One row per run: its last evaluation (step, return) and normalized score."""
-    last = evaluations.sort_values("step").groupby(["algo", "env", "seed"]).tail(1)
+    """One row per run: its evaluation (step, return) at the last step that every seed of its
+    algorithm reached on its task, and the normalized score. So the seeds of a task are
+    compared at one budget while a sweep extends them one by one (or one run is cut short)."""
+    ordered = evaluations.sort_values("step")
+    reached = ordered.groupby(["algo", "env", "seed"])["step"].max()
+    common = reached.groupby(["algo", "env"]).min().rename("common_step")
+    ordered = ordered.join(common, on=["algo", "env"])
+    ordered = ordered[ordered["step"] <= ordered["common_step"]]
+    last = ordered.groupby(["algo", "env", "seed"]).tail(1)
     last = last[["algo", "env", "seed", "step", "return"]].reset_index(drop=True)
     last["score"] = [normalize(e, r) for e, r in zip(last["env"], last["return"], strict=True)]
     return last.sort_values(["env", "algo", "seed"], ignore_index=True)

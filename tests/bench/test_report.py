@@ -7,6 +7,7 @@ import csv
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from rliable import metrics
 
@@ -138,6 +139,27 @@ def test_planner_scores_replace_the_best_run(
     assert table_row(text, "cartpole", "### ddpg_paper")[1:4] == ["1.000", "0.844", "1.333"]
     assert "1 run(s) have not reached their budget" in text
     assert "td3/ddpg_envs-CartpoleSwingup-v0/seed_1 (500/1,000)" in text
+
+
+def test_seeds_are_scored_at_the_last_step_they_all_reached() -> None:
+    # Seed 0 extended to 2000 (a sweep raising the budget), seed 1 still at 1000.
+    rows = [
+        ("td3", SWINGUP, 0, 1000, 500.0),
+        ("td3", SWINGUP, 0, 2000, 900.0),
+        ("td3", SWINGUP, 1, 500, 300.0),
+        ("td3", SWINGUP, 1, 1000, 700.0),
+        ("sac", SWINGUP, 0, 2000, 800.0),
+        ("sac", SWINGUP, 1, 2000, 600.0),
+    ]
+    evaluations = pd.DataFrame(rows, columns=["algo", "env", "seed", "step", "return"])
+    scores = results.final_scores(evaluations, lambda env_id, value: value / 1000)
+    got = {(r.algo, r.seed): (r.step, r.score) for r in scores.itertuples()}
+    assert got == {
+        ("td3", 0): (1000, 0.5),  # not its 2000-step evaluation
+        ("td3", 1): (1000, 0.7),
+        ("sac", 0): (2000, 0.8),  # another algorithm's cell keeps its own step
+        ("sac", 1): (2000, 0.6),
+    }
 
 
 def test_missing_baselines_are_measured_and_cached(tmp_path: Path) -> None:
