@@ -473,11 +473,8 @@ class PaperDDPG(DDPG):
         """-mean Q(s, mu(s)), plus ``actor_pre_tanh_l2`` times the mean squared pre-tanh output:
         the actor normalizes with (and updates) its batch statistics; the critic normalizes as
         ``actor_loss_batch_norm`` says, without updating its statistics."""
-        if self.actor_pre_tanh_l2:
-            pre_tanh = self.actor.pre_tanh(observations)
-            actions = th.tanh(pre_tanh)
-        else:
-            actions = self.actor(observations)
+        pre_tanh = self.actor.pre_tanh(observations)
+        actions = th.tanh(pre_tanh)  # the actor's forward, keeping its pre-tanh outputs
         critic = self.critic
         if self.actor_loss_batch_norm == "running":
             critic.set_training_mode(False)

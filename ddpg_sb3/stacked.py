@@ -438,7 +438,8 @@ class StackedUpdate:
     ) -> None:
         self.stacked = stacked
         self.actor_plan, self.critic_plan = actor_plan, critic_plan
-        # The actor without its tanh output, for actor_pre_tanh_l2's penalty.
+        # The actor without its tanh output: the actor step keeps the pre-tanh outputs for
+        # actor_pre_tanh_l2's penalty.
         assert actor_plan.steps[-1] == (ACTIVATION, th.tanh), "the actor ends in tanh"
         self.actor_body_plan = dataclasses.replace(actor_plan, steps=actor_plan.steps[:-1])
         self.actor, self.critic = actor, critic
@@ -525,11 +526,8 @@ class StackedUpdate:
 
         # Actor step through the updated critic: the only pass that updates the actor's
         # running statistics; gradients for the actor only.
-        if s.actor_pre_tanh_l2:
-            pre_tanh = forward(self.actor_body_plan, self.actor, observations, UPDATE, stacked)
-            mu = th.tanh(pre_tanh)
-        else:
-            mu = forward(self.actor_plan, self.actor, observations, UPDATE, stacked)
+        pre_tanh = forward(self.actor_body_plan, self.actor, observations, UPDATE, stacked)
+        mu = th.tanh(pre_tanh)  # the actor plan's last step, keeping its pre-tanh outputs
         critic_mode = BATCH if s.actor_loss_batch_norm == "batch" else RUNNING
         actor_losses = -self._means(
             forward(self.critic_plan, self.critic, observations, critic_mode, stacked, mu)
