@@ -39,8 +39,10 @@ if ! "$VENV/bin/python" -c "import torch" 2>/dev/null; then
   fi
 fi
 
-say "installing ddpg-suite (editable) with its test tools"
-"${PIP[@]}" install -e ".[test]"
+say "installing ddpg-suite (editable) with its test tools, at the versions of constraints.txt"
+# constraints.txt pins the simulators and learning libraries to the versions that produced the
+# committed results (a MuJoCo release alone changes the returns of a seed).
+"${PIP[@]}" install -e ".[test]" -c constraints.txt
 
 gl_ok() {
   "$VENV/bin/python" -c "
