@@ -41,7 +41,7 @@ fi
 
 say "installing ddpg-suite (editable) with its test tools, at the versions of constraints.txt"
 # constraints.txt pins the simulators and learning libraries to the versions that produced the
-# committed results (a MuJoCo release alone changes the returns of a seed).
+# committed results (a fresh resolve would take newer releases than those runs recorded).
 "${PIP[@]}" install -e ".[test]" -c constraints.txt
 
 gl_ok() {
