@@ -1,8 +1,12 @@
 # Issue 12, item 4: every low-dimensional task of the paper's Table 1 and the two Jenga tasks,
 # with ddpg_paper (the paper's recipe), td3 and sac from zoo_configs/, 2 seeds each.
-# 50k steps per run, 100k for the cartpole, reacher and cheetah rows: 5.1M env steps in all,
-# about 7 h on 2 free cores at ~100 steps/s per run (SAC is slower). The harness resumes, so
-# a larger budget later continues these runs (and more seeds add runs beside them).
+# 50k steps per run, 100k for the cartpole rows, Reacher-v0 (random targets, the hardest
+# reacher at 50k) and Cheetah-v0: 4.5M env steps in all. The harness resumes, so a larger
+# budget later continues these runs on the machine that holds their checkpoints (and more
+# seeds add runs beside them). The committed results carry no checkpoints: `bench check`
+# names the runs that a budget above theirs would rerun from step 0 (move their folders away
+# to do it). Still at 50k: SAC's two Cheetah-v0 runs (about 35 min each here). FixedReacher-v0
+# and HardCheetah-v0 stay at 50k (100k means rerunning their 12 runs from step 0).
 #   nohup python -m ddpg_sb3.bench run benchmarks/specs/paper.yml > paper_sweep.log 2>&1 &
 #   python -m ddpg_sb3.bench report benchmarks/results/paper
 name: paper
@@ -18,8 +22,6 @@ budget:
   ddpg_envs/CartpoleSwingup-v0: 100000
   ddpg_envs/CartpoleBalance-v0: 100000
   ddpg_envs/Reacher-v0: 100000
-  ddpg_envs/FixedReacher-v0: 100000
   ddpg_envs/Cheetah-v0: 100000
-  ddpg_envs/HardCheetah-v0: 100000
 eval: {every: 5000, episodes: 5}
 baselines: {episodes: 100}
