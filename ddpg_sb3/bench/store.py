@@ -30,6 +30,7 @@ import fcntl
 import io
 import json
 import os
+import platform
 import shutil
 import socket
 import subprocess
@@ -150,6 +151,25 @@ def package_versions() -> dict[str, str | None]:
     return versions
 
 
+def machine_info() -> dict[str, Any]:
+    """The machine a result came from: the same commit, versions and seed give other numbers on
+    another CPU (float kernels differ), so a run records its CPU and torch's kernel level."""
+    import torch
+
+    cpu = platform.processor() or None
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    return {
+        "platform": platform.platform(),
+        "cpu": cpu,
+        "cpus": os.cpu_count(),
+        "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
+    }
+
+
 def git_state(repo: Path = REPO) -> dict[str, Any]:
     """The commit of the source tree and whether tracked files differ from it (None where the
     package does not run from a git checkout, e.g. on a cluster node with a wheel)."""
@@ -238,6 +258,7 @@ class RunStore:
                     "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
                     "versions": package_versions(),
                     "git": git_state(),
+                    "machine": machine_info(),
                 },
             )
 
@@ -254,6 +275,7 @@ class RunStore:
             "command": command_line(),
             "git": git_state(),
             "versions": package_versions(),
+            "machine": machine_info(),
             **info,
         }
         with open(self.attempts, "a") as f:

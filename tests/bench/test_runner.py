@@ -56,6 +56,10 @@ def test_finished_runs_are_skipped_and_a_larger_budget_extends_them(
     recorded = store.config()
     assert recorded["config"]["seed"] == run.seed and recorded["git"]["commit"]
     assert recorded["versions"]["stable_baselines3"] and recorded["command"]
+    # the machine too: another CPU gives other numbers from the same commit and seed
+    machine = recorded["machine"]
+    assert machine["cpus"] >= 1 and machine["platform"] and machine["torch_cpu_capability"]
+    assert store.attempt_lines()[0]["machine"] == machine
     before = folder.joinpath("evaluations.csv").stat().st_mtime_ns
 
     assert execute_run(run, str(folder))["steps"] == 200  # finished: nothing is redone
