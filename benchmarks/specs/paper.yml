@@ -5,7 +5,7 @@
 # budget later continues these runs on the machine that holds their checkpoints (and more
 # seeds add runs beside them). The committed results carry no checkpoints: `bench check`
 # names the runs that a budget above theirs would rerun from step 0 (move their folders away
-# to do it). Still at 50k: SAC's two Cheetah-v0 runs (about 35 min each here). FixedReacher-v0
+# to do it). Still at 50k: SAC's Cheetah-v0 seed 1 (about 30 min here). FixedReacher-v0
 # and HardCheetah-v0 stay at 50k (100k means rerunning their 12 runs from step 0).
 #   nohup python -m ddpg_sb3.bench run benchmarks/specs/paper.yml > paper_sweep.log 2>&1 &
 #   python -m ddpg_sb3.bench report benchmarks/results/paper
