@@ -13,13 +13,15 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def pins() -> dict[str, Version]:
     lines = (ROOT / "constraints.txt").read_text().splitlines()
-    requirements = [Requirement(line) for line in lines if line and not line.startswith("#")]
-    for requirement in requirements:
+    pinned = {}
+    for line in lines:
+        if not line or line.startswith("#"):
+            continue
+        requirement = Requirement(line)
         (specifier,) = requirement.specifier  # one exact pin per line
         assert specifier.operator == "==", f"{requirement} is not an exact pin"
-    return {
-        canonicalize_name(r.name): Version(next(iter(r.specifier)).version) for r in requirements
-    }
+        pinned[canonicalize_name(requirement.name)] = Version(specifier.version)
+    return pinned
 
 
 def test_every_pin_satisfies_the_package_requirements():
