@@ -151,23 +151,51 @@ def package_versions() -> dict[str, str | None]:
     return versions
 
 
+# Environment variables that choose the float kernels of torch (ATen, MKL, oneDNN) and numpy.
+# Measured: limiting all four to AVX2 on an AVX-512 machine changes a run's returns.
+KERNEL_ENV_VARS = (
+    "ATEN_CPU_CAPABILITY",
+    "MKL_ENABLE_INSTRUCTIONS",
+    "MKL_CBWR",
+    "ONEDNN_MAX_CPU_ISA",
+    "NPY_DISABLE_CPU_FEATURES",
+)
+
+
 def machine_info() -> dict[str, Any]:
     """The machine a result came from: the same commit, versions and seed give other numbers on
-    another CPU (float kernels differ), so a run records its CPU and torch's kernel level."""
+    another CPU (float kernels differ), so a run records its CPU, its AVX extensions, the kernel
+    levels torch and numpy use, and the environment variables that choose them."""
     import torch
 
     cpu = platform.processor() or None
+    flags: list[str] = []
     with contextlib.suppress(OSError):
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
                 cpu = line.split(":", 1)[1].strip()
+            elif line.startswith("flags"):
+                flags = sorted(f for f in line.split(":", 1)[1].split() if f.startswith("avx"))
                 break
     return {
         "platform": platform.platform(),
         "cpu": cpu,
         "cpus": os.cpu_count(),
+        "cpu_avx_flags": flags,
         "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "numpy_simd": _numpy_simd_targets(),
+        "kernel_env": {name: os.environ[name] for name in KERNEL_ENV_VARS if name in os.environ},
     }
+
+
+def _numpy_simd_targets() -> list[str] | None:
+    """numpy's dispatched SIMD targets that are enabled on this CPU (None where numpy does not
+    expose them; the module is private, the same one ``numpy.show_runtime`` reads)."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:
+        return None
+    return [target for target in __cpu_dispatch__ if __cpu_features__.get(target)]
 
 
 def git_state(repo: Path = REPO) -> dict[str, Any]:
