@@ -25,4 +25,4 @@ ddpg_envs/HardCheetah-v0:
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
-  n_timesteps: 50000
+  n_timesteps: 100000

@@ -7,4 +7,4 @@ ddpg_envs/HardCheetah-v0:
     net_arch:
     - 400
     - 300
-  n_timesteps: 50000
+  n_timesteps: 100000
