@@ -152,7 +152,8 @@ def package_versions() -> dict[str, str | None]:
 
 
 # Environment variables that choose the float kernels of torch (ATen, MKL, oneDNN) and numpy.
-# Measured: limiting all four to AVX2 on an AVX-512 machine changes a run's returns.
+# Measured: holding ATen, MKL, oneDNN and numpy to AVX2 on an AVX-512 machine changes a run's
+# returns (ATen alone does not). MKL_CBWR pins MKL's code path, so it belongs here too.
 KERNEL_ENV_VARS = (
     "ATEN_CPU_CAPABILITY",
     "MKL_ENABLE_INSTRUCTIONS",
