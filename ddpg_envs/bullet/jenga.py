@@ -4,17 +4,18 @@ The task of the project report *Analysis and Empirical Evaluation of Deep Determ
 Gradient in a Continuous Environment*: a Panda arm must touch the middle one of three upright
 blocks without disturbing the other two.
 
-The env composes three parts, as panda-gym does: a :class:`~ddpg_envs.bullet.sim.BulletSim` (one
-``DIRECT`` PyBullet server per env), a :class:`~ddpg_envs.bullet.robot.Panda` and a
-:class:`~ddpg_envs.bullet.task.JengaTask`. The scene is built once in the constructor; ``reset``
-restores a snapshot of the freshly built world and then sets the seeded start poses, so that an
-episode depends only on its seed and actions, not on what ran before in the same world.
+Each env composes four parts, as panda-gym's envs do: a :class:`~ddpg_envs.bullet.sim.BulletSim`
+(one ``DIRECT`` PyBullet server per env), a :class:`~ddpg_envs.bullet.robot.Panda`, the
+:class:`~ddpg_envs.bullet.scene.JengaScene` and a task of :mod:`ddpg_envs.bullet.task`
+(:class:`~ddpg_envs.bullet.task.TouchTask` or :class:`~ddpg_envs.bullet.task.PlaceTask`). The
+world is built once in the constructor; ``reset`` restores a snapshot of the freshly built world
+and then sets the seeded start poses, so that an episode depends only on its seed and actions,
+not on what ran before in the same world.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -23,18 +24,39 @@ import pybullet as p
 from gymnasium import spaces
 
 from ddpg_envs.bullet.robot import CONTROL_MODES, STOW_POSE, Panda
+from ddpg_envs.bullet.scene import (
+    BLOCK_NOISE,
+    BLOCK_SPACING,
+    ROW_CENTER,
+    TABLE_TOP,
+    JengaScene,
+)
 from ddpg_envs.bullet.sim import BulletSim
-from ddpg_envs.bullet.task import TABLE_TOP, TARGETS, JengaTask
+from ddpg_envs.bullet.task import (
+    DISTANCE_THRESHOLD,
+    GOAL_REGION,
+    UNDISTURBED_DISPLACEMENT,
+    PlaceTask,
+    TouchTask,
+    state_error,
+    touch_success,
+)
 from ddpg_envs.core import ActionChecker
+
+# The envs, and the task's names that users import from the env's module.
+__all__ = [
+    "GOAL_REGION",
+    "UNDISTURBED_DISPLACEMENT",
+    "JengaEnv",
+    "JengaPlaceEnv",
+    "touch_success",
+]
 
 # ---- defaults the paper left open (reasons in the JengaEnv docstring) ----
 TIME_STEP = 1.0 / 240.0  # PyBullet's default physics step
 N_SUBSTEPS = 4  # -> 60 actions per simulated second
 JOINT_NOISE = 0.02  # rad, uniform, on each arm joint's start angle
-BLOCK_NOISE = 0.01  # m, uniform, on each block's start x and y
-BLOCK_SPACING = 0.1  # m between block centres
 ROBOT_BASE = (-0.65, 0.0, TABLE_TOP)  # on the table, near its -x edge
-ROW_CENTER = (-0.1, 0.0)  # the middle block, 0.55 m in front of the arm's base
 # Camera: a fixed three-quarter view from the front-left that frames the raised arm and all
 # three blocks, none hiding another (the point looked at in m, distance m, angles degrees).
 DEFAULT_CAMERA: dict[str, Any] = {
@@ -46,35 +68,10 @@ DEFAULT_CAMERA: dict[str, Any] = {
 }
 CAMERA_NEAR, CAMERA_FAR = 0.05, 5.0
 DEFAULT_RENDER_SIZE = 64
-# An observation vector longer than this (Euclidean norm over m, m/s, rad/s) means the solver blew
-# up; such a state ends the episode and is never returned, so it also bounds every entry of the
-# observation space.
-BLOWUP_LIMIT = 1e3
-# No part of the hand or fingers is farther than 0.27 m from the end-effector point (the corners
-# of their bounding boxes over random arm poses), and no point of a block farther than 0.08 m from
-# its centre: beyond 0.4 m the gripper cannot touch the target, and Bullet is not asked.
-CONTACT_RANGE = 0.4  # m
-# Observation layout.
-BLOCK_OBS = 9  # position, linear velocity, angular velocity
-BASE_OBS = 3 * BLOCK_OBS + 7 + 14  # blocks, ee position + quaternion, joint angles + velocities
-TARGET_CHOICES = (*TARGETS, "random")
-#: Success's bound on every other block's displacement (its centre's distance from its start):
-#: 1 cm, a third of a block's thickness and the half-width of the start positions' jitter
-#: (``BLOCK_NOISE``). A block left alone settles by under 1 mm; one that tips over moves its
-#: centre by more than 5 cm (from 0.075 m above the table to 0.025 m or less, and sideways).
-UNDISTURBED_DISPLACEMENT = 0.01  # m
-
-
-def touch_success(touched: bool, displacements: Sequence[float], target: int) -> bool:
-    """The touch task's success: the target block touched while every other block's
-    displacement stays below :data:`UNDISTURBED_DISPLACEMENT`."""
-    return touched and all(
-        d < UNDISTURBED_DISPLACEMENT for i, d in enumerate(displacements) if i != target
-    )
 
 
 class JengaEnv(gym.Env):
-    """Touch the target Jenga block with the Panda's gripper, disturbing the other two.
+    """Touch the target Jenga block with the Panda's gripper without disturbing the other two.
 
     The paper's task (``Jenga-v0``) with ``target="middle"``: a Franka Panda with a fixed base on a
     table faces three Jenga blocks (0.15 x 0.05 x 0.03 m, 0.05 kg, inertia computed by Bullet from
@@ -85,36 +82,36 @@ class JengaEnv(gym.Env):
     ``Box(-1, 1, (n,), float32)``; NaN, infinite or wrongly shaped actions raise ``ValueError``,
     finite values outside the bounds are clipped.
 
-    ================  ===  ===========================================================
-    control_mode      n    meaning of action ``a``
-    ================  ===  ===========================================================
-    ``torque``        7    joint torques ``a * torque_scale * effort_limit`` (87 N m for
-                           joints 1-4, 12 N m for 5-7), held for the whole action,
-                           velocity motors off (the paper)
-    ``joint_velocity`` 7   target joint velocities ``a * velocity_limit`` (2.175 / 2.61
-                           rad/s), motors at the effort limits
-    ``ee_delta``      3    end-effector target ``current + a * ee_step`` (m, world x, y,
-                           z) through Bullet's inverse kinematics and position motors,
-                           gripper kept pointing down, hand across the row of blocks;
-                           the motors lag: about 70 % of each step is done within it
-    ================  ===  ===========================================================
+    | control_mode       | n | meaning of action ``a``                                          |
+    |--------------------|---|------------------------------------------------------------------|
+    | ``torque``         | 7 | joint torques ``a * torque_scale * effort_limit`` (the paper)    |
+    | ``joint_velocity`` | 7 | target joint velocities ``a * velocity_limit``                   |
+    | ``ee_delta``       | 3 | end-effector target ``current + a * ee_step`` (m, world x, y, z) |
+
+    - ``torque``: the effort limits are 87 N m for joints 1-4 and 12 N m for 5-7; the torques
+      are held for the whole action, with the velocity motors off.
+    - ``joint_velocity``: the velocity limits are 2.175 / 2.61 rad/s; the motors act at the
+      effort limits.
+    - ``ee_delta``: through Bullet's inverse kinematics and position motors, the gripper kept
+      pointing down and the hand across the row of blocks; the motors lag: about 70 % of each
+      step is done within it.
 
     ## Observation space
     ``Box(-1e3, 1e3, (48,), float64)``, 51 with ``target_in_obs`` (a state beyond the bounds
     ends the episode, see below, and is never returned):
 
-    =======  =========================================================================
-    index    content
-    =======  =========================================================================
-    0-8      left block: position (3, m), linear velocity (3, m/s), angular velocity (3)
-    9-17     middle block, same layout
-    18-26    right block, same layout
-    27-29    end effector (point between the finger tips) position, m
-    30-33    end effector orientation quaternion (x, y, z, w)
-    34-40    arm joint angles, rad (joints 1-7)
-    41-47    arm joint velocities, rad/s
-    48-50    (``target_in_obs`` only) one-hot target: left, middle, right
-    =======  =========================================================================
+    | index | observation                                                  | unit  |
+    |-------|--------------------------------------------------------------|-------|
+    | 0-2   | left block position                                          | m     |
+    | 3-5   | left block linear velocity                                   | m/s   |
+    | 6-8   | left block angular velocity                                  | rad/s |
+    | 9-17  | the same 9 numbers for the middle block                      |       |
+    | 18-26 | the same 9 numbers for the right block                       |       |
+    | 27-29 | end effector (the point between the finger tips) position    | m     |
+    | 30-33 | end effector orientation, quaternion (x, y, z, w)            |       |
+    | 34-40 | arm joint angles (joints 1-7)                                | rad   |
+    | 41-47 | arm joint velocities                                         | rad/s |
+    | 48-50 | (``target_in_obs`` only) one-hot target: left, middle, right |       |
 
     ## Rewards
     Per step ``-(d_GT + d_A + d_B)`` (the source report's equation 1, ``-(d_GM + d_LD + d_RD)``):
@@ -138,52 +135,52 @@ class JengaEnv(gym.Env):
     uniform noise of ``block_noise`` m in x and y.
 
     ## Episode end
-    * terminated when the hand or a finger touches the target block (Bullet's contact points,
+    - terminated when the hand or a finger touches the target block (Bullet's contact points,
       ``info["touched"]``), a success or not (below);
-    * truncated at 3000 steps by the registered ``TimeLimit`` (``max_episode_steps``);
-    * truncated, with ``info["failure"] = "block_off_table"`` and ``info["off_table"]`` naming the
+    - truncated at 3000 steps by the registered ``TimeLimit`` (``max_episode_steps``);
+    - truncated, with ``info["failure"] = "block_off_table"`` and ``info["off_table"]`` naming the
       blocks, when a block falls below the table top. Truncated, not terminated: the reward is a
       per-step penalty, so a terminal state would let an agent escape it by knocking a block off;
-    * truncated, with ``info["physics_error"]`` stating what blew up, when the state becomes
+    - truncated, with ``info["physics_error"]`` stating what blew up, when the state becomes
       non-finite or absurdly large (norm above 1e3); the last valid observation and reward are
       returned, and the next ``reset`` builds a new world.
 
     ## Arguments (the paper left these open; defaults and why)
-    * ``target`` = ``"middle"``: the paper's; ``"left"``, ``"right"``, or ``"random"`` (drawn
+    - ``target`` = ``"middle"``: the paper's; ``"left"``, ``"right"``, or ``"random"`` (drawn
       per episode, or chosen with ``reset(options={"target": ...})``), the authors' wished-for
       "dynamic input".
-    * ``target_in_obs`` = ``None``: appends the one-hot target; ``None`` means "only if the target
+    - ``target_in_obs`` = ``None``: appends the one-hot target; ``None`` means "only if the target
       is random" (a fixed target needs no input).
-    * ``mark_target`` = ``None``: colours the target block red in rendered images, so that pixel
+    - ``mark_target`` = ``None``: colours the target block red in rendered images, so that pixel
       observations (``JengaTargetPixels-v0``) show which block to touch; ``None`` means "only if
       the target is random" (``Jenga-v0`` keeps the paper's look).
-    * ``control_mode`` = ``"torque"``: the paper's action.
-    * ``time_step`` = 1/240 s: PyBullet's default, which a custom env like the authors' uses
+    - ``control_mode`` = ``"torque"``: the paper's action.
+    - ``time_step`` = 1/240 s: PyBullet's default, which a custom env like the authors' uses
       unless it says otherwise; ``n_substeps`` = 4: 60 actions per second, a usual rate for
       torque-level control, so the 3000-step episode lasts 50 simulated seconds.
-    * ``torque_scale`` = 1: action 1 is the URDF effort limit, so every joint can beat gravity
+    - ``torque_scale`` = 1: action 1 is the URDF effort limit, so every joint can beat gravity
       (see :mod:`ddpg_envs.bullet.robot` for the "top joint" investigation).
-    * ``gravity_compensation`` = ``False``: the paper's agent commanded raw torques.
-    * ``joint_noise`` = 0.02 rad, ``block_noise`` = 0.01 m: small, so the scene stays the paper's
+    - ``gravity_compensation`` = ``False``: the paper's agent commanded raw torques.
+    - ``joint_noise`` = 0.02 rad, ``block_noise`` = 0.01 m: small, so the scene stays the paper's
       while the start state is not a single point.
-    * ``block_spacing`` = 0.1 m: leaves 5 cm between blocks, narrower than the open hand's width,
+    - ``block_spacing`` = 0.1 m: leaves 5 cm between blocks, narrower than the open hand's width,
       so touching only the target needs care, as in the paper's figure 1.
-    * ``cap_joint_velocity`` = ``True``: joint speeds capped at 2.61 rad/s, the URDF's largest
+    - ``cap_joint_velocity`` = ``True``: joint speeds capped at 2.61 rad/s, the URDF's largest
       velocity limit; uncapped, the wrist reaches 100 rad/s and passes its joint limits.
-    * ``ee_step`` = 0.01 m (``ee_delta`` only): 0.6 m/s commanded at full action and 60 Hz
+    - ``ee_step`` = 0.01 m (``ee_delta`` only): 0.6 m/s commanded at full action and 60 Hz
       (about 0.45 m/s achieved), half of panda-gym's 1.25 m/s, as the blocks stand 5 cm apart.
-    * ``render_mode`` ``"rgb_array"`` with ``width`` = ``height`` = 64: CPU TinyRenderer, fixed
+    - ``render_mode`` ``"rgb_array"`` with ``width`` = ``height`` = 64: CPU TinyRenderer, fixed
       camera, rendered at the requested size (not resized).
-    * ``camera`` = ``None``: overrides of :data:`DEFAULT_CAMERA` (``target``, ``distance``,
+    - ``camera`` = ``None``: overrides of :data:`DEFAULT_CAMERA` (``target``, ``distance``,
       ``yaw``, ``pitch``, ``fov``), a fixed three-quarter view of the arm and the blocks.
-    * ``render_meshes`` = ``"coarse"``: the Panda is drawn with its collision meshes (40 times
+    - ``render_meshes`` = ``"coarse"``: the Panda is drawn with its collision meshes (40 times
       fewer triangles than its visual meshes, about 10 times the frame rate; at 64x64 pixels the
       detail does not show); ``"full"`` draws the detailed meshes. Physics is the same either
       way, and an env without ``render_mode`` loads no visual meshes at all (4 times faster to
       make).
 
     ## Version History
-    * v0: initial version (ddpg-suite 0.1.0), for ``Jenga-v0`` and ``JengaTarget-v0``; the pixel
+    - v0: initial version (ddpg-suite 0.1.0), for ``Jenga-v0`` and ``JengaTarget-v0``; the pixel
       versions are described by :class:`~ddpg_envs.wrappers.PixelObservation`.
     """
 
@@ -191,6 +188,7 @@ class JengaEnv(gym.Env):
         "render_modes": ["rgb_array"],
         "render_fps": round(1.0 / (TIME_STEP * N_SUBSTEPS)),
     }
+    task: TouchTask
 
     def __init__(
         self,
@@ -215,10 +213,7 @@ class JengaEnv(gym.Env):
     ) -> None:
         # Everything needed to rebuild this env in a copy or another process.
         self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        if target not in TARGET_CHOICES:
-            raise ValueError(
-                f"{type(self).__name__}: target must be one of {TARGET_CHOICES}, got {target!r}"
-            )
+        self.task = self._make_task(target, target_in_obs)
         if control_mode not in CONTROL_MODES:
             raise ValueError(
                 f"{type(self).__name__}: control_mode must be one of {CONTROL_MODES}, "
@@ -251,8 +246,6 @@ class JengaEnv(gym.Env):
                 f"known: {sorted(DEFAULT_CAMERA)}"
             )
         self.camera = {**DEFAULT_CAMERA, **(camera or {})}
-        self.target = target
-        self.target_in_obs = (target == "random") if target_in_obs is None else bool(target_in_obs)
         self.mark_target = (target == "random") if mark_target is None else bool(mark_target)
         if not time_step > 0 or int(n_substeps) < 1:
             raise ValueError(
@@ -272,9 +265,7 @@ class JengaEnv(gym.Env):
         # float32 as the MuJoCo tasks of this package (and SB3's policies); checked in float64.
         self.action_space = spaces.Box(-1.0, 1.0, (self.robot.action_dim,), np.float32)
         self._check_action = ActionChecker(self.action_space, type(self).__name__)
-        self.observation_space = self._make_observation_space()
-        self._target_index = TARGETS.index("middle" if target == "random" else target)
-        self._one_hot = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+        self.observation_space = self.task.observation_space()
         self._last_obs: Any = None
         self._last_reward = 0.0
         cam = self.camera
@@ -285,13 +276,17 @@ class JengaEnv(gym.Env):
             cam["fov"], self.width / self.height, CAMERA_NEAR, CAMERA_FAR
         )
 
+    def _make_task(self, target: str, target_in_obs: bool | None) -> TouchTask:
+        """The task this env runs (the first argument check of the constructor)."""
+        return TouchTask(target, target_in_obs, owner=type(self).__name__)
+
     def _build(self) -> None:
         """Builds the world: a new Bullet server with the scene, and its start snapshot."""
         kw = self._init_kwargs
         # Without a camera the visual meshes are dead weight: most of the build time.
         visuals = kw["render_meshes"] if kw["render_mode"] is not None else "none"
         self.sim = BulletSim(kw["time_step"], self.n_substeps)
-        self.task = JengaTask(
+        self.scene = JengaScene(
             self.sim, ROW_CENTER, kw["block_spacing"], kw["block_noise"], visuals=visuals
         )
         self.robot = Panda(
@@ -310,29 +305,7 @@ class JengaEnv(gym.Env):
         self._initial_state = self.sim.save_state()
         self._broken = False
 
-    # ------------------------------------------------------------------ spaces and observation
-    def _obs_dim(self) -> int:
-        return BASE_OBS + (3 if self.target_in_obs else 0)
-
-    def _make_observation_space(self) -> spaces.Space:
-        return spaces.Box(-BLOWUP_LIMIT, BLOWUP_LIMIT, (self._obs_dim(),), np.float64)
-
-    def _flat_observation(
-        self, block_flat: list[float]
-    ) -> tuple[np.ndarray, tuple[float, float, float]]:
-        """The flat layout of the class docstring (one numpy conversion of one Python list),
-        and the end-effector position."""
-        ee_pos, ee_orn = self.robot.ee_pose()
-        q, qd = self.robot.joint_state()
-        values = block_flat
-        values += ee_pos
-        values += ee_orn
-        values += q
-        values += qd
-        if self.target_in_obs:
-            values += self._one_hot[self._target_index]
-        return np.array(values), ee_pos
-
+    # ------------------------------------------------------------------ properties
     @property
     def dt(self) -> float:
         """Simulated seconds per ``step()``: ``time_step * n_substeps`` (1/60 s by default), as
@@ -340,31 +313,28 @@ class JengaEnv(gym.Env):
         return self.control_dt
 
     @property
+    def target(self) -> str:
+        """The ``target`` argument: a block's name, or ``"random"``."""
+        return self.task.target
+
+    @property
+    def target_in_obs(self) -> bool:
+        return self.task.target_in_obs
+
+    @property
     def target_block(self) -> int:
         """The Bullet body id of this episode's target block."""
-        return self.task.blocks[self._target_index]
+        return self.scene.blocks[self.task.target_index]
 
     @property
     def target_name(self) -> str:
-        return TARGETS[self._target_index]
+        return self.task.target_name
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self._ensure_open()
-        options = options or {}
-        unknown = set(options) - {"target"}
-        if unknown:
-            raise ValueError(f"{type(self).__name__}.reset: unknown options {sorted(unknown)}")
-        if "target" in options:
-            if options["target"] not in TARGETS:
-                raise ValueError(
-                    f"{type(self).__name__}.reset: options['target'] must be one of {TARGETS}, "
-                    f"got {options['target']!r}"
-                )
-            self._target_index = TARGETS.index(options["target"])
-        elif self.target == "random":
-            self._target_index = int(self.np_random.integers(3))
+        self.task.select_target(self.np_random, options)
         if self._broken:
             # After a blow-up, restoring the snapshot is not enough (NaN lingers in Bullet's
             # broadphase and caches): start over in a new world.
@@ -373,11 +343,11 @@ class JengaEnv(gym.Env):
         self.sim.restore_state(self._initial_state)
         q0 = self._stow + self.np_random.uniform(-self.joint_noise, self.joint_noise, 7)
         self.robot.reset(np.clip(q0, self.robot.lower, self.robot.upper))
-        self.task.reset(self.np_random)
+        self.scene.reset(self.np_random)
         if self.mark_target:
-            self.task.mark(self._target_index)
-        self._reset_goal()
-        obs, reward, info = self._evaluate(*self.task.read())
+            self.scene.mark(self.task.target_index)
+        self.task.reset_goal(self.scene, self.np_random)
+        obs, reward, info = self.task.evaluate(self.robot, self.scene, *self.scene.read())
         self._last_obs, self._last_reward = obs, reward
         return self._copy_obs(obs), info
 
@@ -389,21 +359,15 @@ class JengaEnv(gym.Env):
         a = self._check_action(action)
         self.robot.set_action(a)
         self.sim.step()  # all n_substeps physics steps in one call
-        positions, block_flat = self.task.read()
-        obs, reward, info = self._evaluate(positions, block_flat)
-        error = self._blowup(obs)
+        positions, block_flat = self.scene.read()
+        obs, reward, info = self.task.evaluate(self.robot, self.scene, positions, block_flat)
+        error = state_error(obs)
         if error is not None:
             # The new state is garbage: hand back the last valid one and end the episode.
             info = {"physics_error": error}
             self._broken = True
             return self._copy_obs(self._last_obs), self._last_reward, False, True, info
-        terminated = self._terminated(info)
-        truncated = False
-        off = JengaTask.off_table(positions)
-        if off and not terminated:
-            truncated = True
-            info["failure"] = "block_off_table"
-            info["off_table"] = [TARGETS[i] for i in off]
+        terminated, truncated = self.task.episode_end(positions, info)
         # Returned without a copy: `obs` is a new array every step, and the env only reads it.
         self._last_obs, self._last_reward = obs, reward
         return obs, reward, terminated, truncated, info
@@ -430,48 +394,6 @@ class JengaEnv(gym.Env):
         if sim is not None:
             sim.close()
 
-    # ------------------------------------------------------------------ task logic
-    def _reset_goal(self) -> None:
-        """Hook for goal-conditioned variants; the touch task has no goal."""
-
-    def _evaluate(
-        self,
-        positions: list[tuple[float, float, float]],
-        block_flat: list[float],
-    ) -> tuple[Any, float, dict[str, Any]]:
-        """Observation, reward and info of the current state."""
-        obs, ee_pos = self._flat_observation(block_flat)
-        t = self._target_index
-        d_target = math.dist(ee_pos, positions[t])
-        disp = self.task.displacements(positions)
-        reward = -(d_target + sum(disp) - disp[t])
-        touched = d_target < CONTACT_RANGE and self.robot.gripper_touches(self.task.blocks[t])
-        info = {
-            "d_gripper_target": d_target,
-            "d_left": disp[0],
-            "d_middle": disp[1],
-            "d_right": disp[2],
-            "target": TARGETS[t],
-            "touched": touched,
-            "is_success": float(touch_success(touched, disp, t)),
-        }
-        return obs, reward, info
-
-    def _terminated(self, info: dict[str, Any]) -> bool:
-        return bool(info["touched"])
-
-    @staticmethod
-    def _blowup(obs: Any) -> str | None:
-        """What is wrong with the state, or None (the goals derive from the same poses)."""
-        flat = obs if isinstance(obs, np.ndarray) else obs["observation"]
-        # One dot product: NaN and inf propagate into it, and a norm within the limit bounds
-        # every entry (the observation space's bounds).
-        if flat @ flat <= BLOWUP_LIMIT * BLOWUP_LIMIT:  # False for NaN as well
-            return None
-        if not np.isfinite(flat).all():
-            return "non-finite state"
-        return f"state norm {math.sqrt(flat @ flat):.3g} exceeds {BLOWUP_LIMIT:g}"
-
     @staticmethod
     def _copy_obs(obs: Any) -> Any:
         if isinstance(obs, dict):
@@ -485,41 +407,27 @@ class JengaEnv(gym.Env):
     # ------------------------------------------------------------------ copies and pickles
     def _snapshot(self) -> dict[str, Any]:
         """The dynamic state: enough to continue the episode in a rebuilt world."""
-        c = self.sim.client
-        bodies = []
-        for body in self.task.blocks:
-            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
-            lin, ang = p.getBaseVelocity(body, physicsClientId=c)
-            bodies.append((pos, orn, lin, ang))
-        joints = p.getJointStates(self.robot.body, range(11), physicsClientId=c)
         return {
-            "bodies": bodies,
-            "joints": [(s[0], s[1]) for s in joints],
-            "start": self.task.start.copy(),
-            "target_index": self._target_index,
+            "bodies": self.scene.snapshot(),
+            "joints": self.robot.snapshot(),
+            "start": self.scene.start.copy(),
+            **self.task.snapshot(),
             "rng": None if self._np_random is None else self._np_random.bit_generator.state,
             "last_obs": None if self._last_obs is None else self._copy_obs(self._last_obs),
             "last_reward": self._last_reward,
-            "goal": getattr(self, "goal", None),
         }
 
     def _restore(self, snap: dict[str, Any]) -> None:
-        c = self.sim.client
-        for body, (pos, orn, lin, ang) in zip(self.task.blocks, snap["bodies"], strict=True):
-            p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=c)
-            p.resetBaseVelocity(body, lin, ang, physicsClientId=c)
-        for j, (q, qd) in enumerate(snap["joints"]):
-            p.resetJointState(self.robot.body, j, q, qd, physicsClientId=c)
-        self.task.start = snap["start"]
-        self._target_index = snap["target_index"]
+        self.scene.restore(snap["bodies"])
+        self.robot.restore(snap["joints"])
+        self.scene.start = snap["start"]
+        self.task.restore(snap)
         if snap["rng"] is not None:
             rng = np.random.Generator(np.random.PCG64())
             rng.bit_generator.state = snap["rng"]
             self._np_random = rng
         self._last_obs = snap["last_obs"]
         self._last_reward = snap["last_reward"]
-        if snap["goal"] is not None:
-            self.goal = snap["goal"]
 
     def __getstate__(self) -> dict[str, Any]:
         snapshot = None if self.sim.closed else self._snapshot()
@@ -533,11 +441,6 @@ class JengaEnv(gym.Env):
             self.close()
         else:
             self._restore(state["snapshot"])
-
-
-GOAL_REGION = ((-0.25, 0.05), (-0.25, 0.25))  # x and y ranges of the goal on the table, m
-DISTANCE_THRESHOLD = 0.05  # m, success radius, as gymnasium-robotics' Fetch tasks
-REWARD_TYPES = ("sparse", "dense")
 
 
 class JengaPlaceEnv(JengaEnv):
@@ -572,9 +475,11 @@ class JengaPlaceEnv(JengaEnv):
     (0.05 m, Fetch's).
 
     ## Version History
-    * v0: initial version (ddpg-suite 0.1.0), ``JengaPlace-v0``; the pixel versions are described by
+    - v0: initial version (ddpg-suite 0.1.0), ``JengaPlace-v0``; the pixel versions are described by
       :class:`~ddpg_envs.wrappers.PixelObservation`.
     """
+
+    task: PlaceTask
 
     def __init__(
         self,
@@ -582,59 +487,26 @@ class JengaPlaceEnv(JengaEnv):
         distance_threshold: float = DISTANCE_THRESHOLD,
         **kwargs: Any,
     ) -> None:
-        if reward_type not in REWARD_TYPES:
-            raise ValueError(
-                f"JengaPlaceEnv: reward_type must be one of {REWARD_TYPES}, got {reward_type!r}"
-            )
-        if not distance_threshold > 0:
-            raise ValueError(
-                f"JengaPlaceEnv: distance_threshold must be positive, got {distance_threshold}"
-            )
-        self.reward_type = reward_type
-        self.distance_threshold = float(distance_threshold)
-        self.goal = np.zeros(2)
+        # Read by _make_task, which the base constructor calls first.
+        self._place_kwargs = {"reward_type": reward_type, "distance_threshold": distance_threshold}
         super().__init__(**kwargs)
-        self._init_kwargs.update(reward_type=reward_type, distance_threshold=distance_threshold)
+        self._init_kwargs.update(self._place_kwargs)
 
-    def _make_observation_space(self) -> spaces.Space:
-        goal = spaces.Box(-BLOWUP_LIMIT, BLOWUP_LIMIT, (2,), np.float64)
-        return spaces.Dict(
-            {
-                "observation": spaces.Box(
-                    -BLOWUP_LIMIT, BLOWUP_LIMIT, (self._obs_dim(),), np.float64
-                ),
-                "achieved_goal": goal,
-                "desired_goal": goal,
-            }
-        )
+    def _make_task(self, target: str, target_in_obs: bool | None) -> PlaceTask:
+        return PlaceTask(target, target_in_obs, owner=type(self).__name__, **self._place_kwargs)
 
-    def _reset_goal(self) -> None:
-        start = self.task.start[self._target_index, :2]
-        while True:  # rejection sampling: the goal must not start out reached
-            goal = np.array([self.np_random.uniform(lo, hi) for lo, hi in GOAL_REGION])
-            if np.linalg.norm(goal - start) > self.distance_threshold:
-                break
-        self.goal = goal
+    @property
+    def reward_type(self) -> str:
+        return self.task.reward_type
+
+    @property
+    def distance_threshold(self) -> float:
+        return self.task.distance_threshold
+
+    @property
+    def goal(self) -> np.ndarray:
+        """This episode's goal place, (x, y) on the table in m."""
+        return self.task.goal
 
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray | float:
-        d = np.linalg.norm(np.asarray(achieved_goal) - np.asarray(desired_goal), axis=-1)
-        if self.reward_type == "sparse":
-            return -(d > self.distance_threshold).astype(np.float64)
-        return -d
-
-    def _evaluate(
-        self,
-        positions: list[tuple[float, float, float]],
-        block_flat: list[float],
-    ) -> tuple[Any, float, dict[str, Any]]:
-        flat, _, info = super()._evaluate(positions, block_flat)
-        achieved = np.array(positions[self._target_index][:2])
-        obs = {"observation": flat, "achieved_goal": achieved, "desired_goal": self.goal.copy()}
-        d = float(np.linalg.norm(achieved - self.goal))
-        info["d_goal"] = d
-        info["is_success"] = float(d <= self.distance_threshold)
-        reward = float(self.compute_reward(achieved, self.goal, info))
-        return obs, reward, info
-
-    def _terminated(self, info: dict[str, Any]) -> bool:
-        return False
+        return self.task.compute_reward(achieved_goal, desired_goal, info)

@@ -47,6 +47,7 @@ FINGER_JOINTS = (9, 10)
 HAND_LINK = 8  # panda_hand
 FINGER_LINKS = (9, 10)  # panda_leftfinger, panda_rightfinger
 EE_LINK = 11  # panda_grasptarget: the point between the finger tips
+SNAPSHOT_JOINTS = range(FINGER_JOINTS[-1] + 1)  # the arm's, the fixed hand joint, the fingers'
 # The gripper for the touch test: the hand and the two fingers.
 GRIPPER_LINKS = frozenset((HAND_LINK, *FINGER_LINKS))
 # Franka's "ready" pose: elbow folded, gripper pointing down, the stowed pose of the paper's fig. 1.
@@ -209,9 +210,19 @@ class Panda:
 
     # ----------------------------------------------------------------------------------------
     def joint_state(self) -> tuple[list[float], list[float]]:
-        """Arm joint angles (rad) and velocities (rad/s), as lists (see JengaTask.read)."""
+        """Arm joint angles (rad) and velocities (rad/s), as lists (see JengaScene.read)."""
         states = p.getJointStates(self.body, self._joints, physicsClientId=self.sim.client)
         return [s[0] for s in states], [s[1] for s in states]
+
+    def snapshot(self) -> list[tuple[float, float]]:
+        """The angle and velocity of every joint up to the fingers, for :meth:`restore` in a
+        rebuilt world."""
+        states = p.getJointStates(self.body, SNAPSHOT_JOINTS, physicsClientId=self.sim.client)
+        return [(s[0], s[1]) for s in states]
+
+    def restore(self, joints: list[tuple[float, float]]) -> None:
+        for j, (q, qd) in enumerate(joints):
+            p.resetJointState(self.body, j, q, qd, physicsClientId=self.sim.client)
 
     def ee_pose(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         """World position and orientation quaternion (x, y, z, w) of the end effector.

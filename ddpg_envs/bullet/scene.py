@@ -3,10 +3,9 @@
 The scene of the project report *Analysis and Empirical Evaluation of Deep Deterministic Policy
 Gradient in a Continuous Environment*.
 
-:class:`JengaTask` owns the bodies of the scene, their seeded start poses and the per-step reads;
-the variants (which block is the target, touch it or place it on a goal) are constructor
-arguments of :class:`~ddpg_envs.bullet.jenga.JengaEnv` and its goal-conditioned subclass, not
-copies of a class.
+:class:`JengaScene` owns the bodies of the scene, their seeded start poses and the per-step reads,
+as panda-gym's task owns its objects; what the agent is asked to do with them (observation,
+reward, success, episode end) is :mod:`ddpg_envs.bullet.task`'s.
 """
 
 from __future__ import annotations
@@ -34,9 +33,13 @@ TARGET_RGBA = (0.9, 0.15, 0.1, 1.0)  # the marked target block: red, unlike the 
 # A block whose centre is this far below the table top has left the table.
 OFF_TABLE_DROP = 0.05  # m
 OFF_TABLE_Z = TABLE_TOP - OFF_TABLE_DROP
+# Defaults of the layout (the paper left them open; reasons in the JengaEnv docstring).
+BLOCK_NOISE = 0.01  # m, uniform, on each block's start x and y
+BLOCK_SPACING = 0.1  # m between block centres
+ROW_CENTER = (-0.1, 0.0)  # the middle block, 0.55 m in front of the arm's base
 
 
-class JengaTask:
+class JengaScene:
     """The plane, the table and the three blocks, their start poses and their state.
 
     Args:
@@ -52,19 +55,19 @@ class JengaTask:
     def __init__(
         self,
         sim: BulletSim,
-        row_center: tuple[float, float],
-        block_spacing: float,
-        block_noise: float,
+        row_center: tuple[float, float] = ROW_CENTER,
+        block_spacing: float = BLOCK_SPACING,
+        block_noise: float = BLOCK_NOISE,
         visuals: str = "full",
     ) -> None:
         if not block_spacing > BLOCK_SIZE[1]:
             raise ValueError(
-                f"JengaTask: block_spacing must exceed the block width {BLOCK_SIZE[1]} m so the "
+                f"JengaScene: block_spacing must exceed the block width {BLOCK_SIZE[1]} m so the "
                 f"blocks do not overlap, got {block_spacing}"
             )
         if block_noise < 0 or 2 * block_noise >= block_spacing - BLOCK_SIZE[1]:
             raise ValueError(
-                f"JengaTask: block_noise must be >= 0 and small enough that blocks cannot overlap "
+                f"JengaScene: block_noise must be >= 0 and small enough that blocks cannot overlap "
                 f"(< {(block_spacing - BLOCK_SIZE[1]) / 2:.3f} m), got {block_noise}"
             )
         self.sim = sim
@@ -151,6 +154,23 @@ class JengaTask:
     @start.setter
     def start(self, value: np.ndarray) -> None:
         self._start = [tuple(float(x) for x in row) for row in np.asarray(value)]
+
+    def snapshot(self) -> list[tuple[tuple[float, ...], ...]]:
+        """Every block's position, orientation, linear and angular velocity, for
+        :meth:`restore` in a rebuilt world."""
+        c = self._client
+        bodies = []
+        for body in self.blocks:
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(body, physicsClientId=c)
+            bodies.append((pos, orn, lin, ang))
+        return bodies
+
+    def restore(self, bodies: list[tuple[tuple[float, ...], ...]]) -> None:
+        c = self._client
+        for body, (pos, orn, lin, ang) in zip(self.blocks, bodies, strict=True):
+            p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=c)
+            p.resetBaseVelocity(body, lin, ang, physicsClientId=c)
 
     @staticmethod
     def off_table(positions: list[tuple[float, float, float]]) -> list[int]:

@@ -12,7 +12,7 @@ import pytest
 import ddpg_envs  # noqa: F401 - registers the ids
 from ddpg_envs.bullet.jenga import UNDISTURBED_DISPLACEMENT, JengaEnv, touch_success
 from ddpg_envs.bullet.robot import EE_DOWN, EE_LINK, GRIPPER_LINKS
-from ddpg_envs.bullet.task import BLOCK_SIZE, TABLE_TOP, TARGETS, UPRIGHT
+from ddpg_envs.bullet.scene import BLOCK_SIZE, TABLE_TOP, TARGETS, UPRIGHT
 
 Q = slice(34, 41)
 QD = slice(41, 48)
@@ -25,7 +25,7 @@ def _poses(env: JengaEnv) -> tuple[np.ndarray, np.ndarray]:
     c = env.sim.client
     ee = np.array(p.getLinkState(env.robot.body, EE_LINK, 1, 1, physicsClientId=c)[4])
     blocks = np.array(
-        [p.getBasePositionAndOrientation(b, physicsClientId=c)[0] for b in env.task.blocks]
+        [p.getBasePositionAndOrientation(b, physicsClientId=c)[0] for b in env.scene.blocks]
     )
     return ee, blocks
 
@@ -87,7 +87,7 @@ def _joint_space_reach_onto(env: JengaEnv, block: str, steps: int = 600):
         return np.array(q[:7])
 
     waypoints = [ik(target + np.array([0, 0, 0.25])), ik([target[0], target[1], top - 0.01])]
-    block_id = env.task.blocks[TARGETS.index(block)]
+    block_id = env.scene.blocks[TARGETS.index(block)]
     for k in range(steps):
         q_goal = waypoints[0] if k < 150 else waypoints[1]
         torque = 300.0 * (q_goal - obs[Q]) - 30.0 * obs[QD]
@@ -155,7 +155,7 @@ def test_three_thousand_steps_truncate():
 def test_a_side_block_off_the_table_ends_the_episode_with_the_reason():
     env = JengaEnv(gravity_compensation=True)
     env.reset(seed=0)
-    right = env.task.blocks[2]
+    right = env.scene.blocks[2]
     p.resetBasePositionAndOrientation(
         right, [0.0, -0.7, TABLE_TOP - 0.2], [0, 0, 0, 1], physicsClientId=env.sim.client
     )
@@ -171,7 +171,7 @@ def test_a_blow_up_ends_the_episode_cleanly_with_the_last_valid_state(blow_up):
     fresh = [env.reset(seed=0)[0], env.step(np.zeros(7))[0]]
     obs, reward, *_ = env.step(np.zeros(7))
     # What a solver explosion looks like from outside: a body flung absurdly far, or NaN.
-    c, block = env.sim.client, env.task.blocks[0]
+    c, block = env.sim.client, env.scene.blocks[0]
     if blow_up == "flung":
         p.resetBasePositionAndOrientation(block, [1e5, 0, 1], [0, 0, 0, 1], physicsClientId=c)
     else:
@@ -324,7 +324,7 @@ def _hand_on(env: JengaEnv, block: str, target_option: bool = False) -> None:
     `block` (Bullet's collision detection run on the posed world, no step taken)."""
     env.reset(seed=0, options={"target": block} if target_option else None)
     c, body = env.sim.client, env.robot.body
-    centre = env.task.start[TARGETS.index(block)]
+    centre = env.scene.start[TARGETS.index(block)]
     # The point between the finger tips 4 cm below the top face: the fingers straddle the
     # 3 cm thick block and the hand's palm meets its top.
     point = [centre[0], centre[1], centre[2] + BLOCK_SIZE[0] / 2 - 0.04]
@@ -338,9 +338,9 @@ def _hand_on(env: JengaEnv, block: str, target_option: bool = False) -> None:
 
 def _shift(env: JengaEnv, block: str, dx: float) -> None:
     """Moves `block` by `dx` along x from its start (a displacement of |dx|)."""
-    start = env.task.start[TARGETS.index(block)]
+    start = env.scene.start[TARGETS.index(block)]
     p.resetBasePositionAndOrientation(
-        env.task.blocks[TARGETS.index(block)],
+        env.scene.blocks[TARGETS.index(block)],
         (start[0] + dx, start[1], start[2]),
         UPRIGHT,
         physicsClientId=env.sim.client,
@@ -349,7 +349,7 @@ def _shift(env: JengaEnv, block: str, dx: float) -> None:
 
 
 def _info(env: JengaEnv) -> dict:
-    return env._evaluate(*env.task.read())[2]
+    return env.task.evaluate(env.robot, env.scene, *env.scene.read())[2]
 
 
 @pytest.mark.parametrize(

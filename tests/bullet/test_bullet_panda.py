@@ -11,7 +11,7 @@ import pytest
 
 from ddpg_envs.bullet.jenga import ROBOT_BASE, JengaEnv
 from ddpg_envs.bullet.robot import ARM_JOINTS, STOW_POSE
-from ddpg_envs.bullet.task import BLOCK_MASS, BLOCK_SIZE
+from ddpg_envs.bullet.scene import BLOCK_MASS, BLOCK_SIZE
 
 Q = slice(34, 41)  # joint angles in the observation
 QD = slice(41, 48)
@@ -29,7 +29,7 @@ def test_block_inertia_is_computed_from_the_box(torque_env):
     # jenga.urdf's inertia (1 kg m^2) is a placeholder; Bullet must use the box's own.
     a, b, c = BLOCK_SIZE
     expected = BLOCK_MASS / 12.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
-    for body in torque_env.task.blocks:
+    for body in torque_env.scene.blocks:
         info = p.getDynamicsInfo(body, -1, physicsClientId=torque_env.sim.client)
         assert info[0] == pytest.approx(BLOCK_MASS)
         np.testing.assert_allclose(info[2], expected, rtol=1e-9)

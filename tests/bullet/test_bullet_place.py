@@ -9,7 +9,7 @@ import pytest
 
 import ddpg_envs  # noqa: F401 - registers the ids
 from ddpg_envs.bullet.jenga import GOAL_REGION, JengaPlaceEnv
-from ddpg_envs.bullet.task import TABLE_TOP, UPRIGHT
+from ddpg_envs.bullet.scene import TABLE_TOP, UPRIGHT
 
 
 def test_observation_is_goal_conditioned_and_achieved_goal_is_the_target_block():

@@ -199,7 +199,7 @@ def test_rgb_array_renders_the_scene_at_the_requested_size():
     assert np.abs(swung.astype(int) - frame).mean() > 1.0
     # And the blocks: taking the middle one away changes the picture too.
     p.resetBasePositionAndOrientation(
-        env.task.blocks[1], [0, 0, -5], [0, 0, 0, 1], physicsClientId=env.sim.client
+        env.scene.blocks[1], [0, 0, -5], [0, 0, 0, 1], physicsClientId=env.sim.client
     )
     assert np.abs(env.render().astype(int) - swung).sum() > 0
     env.close()
