@@ -9,14 +9,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ddpg_envs.mujoco import mujoco
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, distance
 from ddpg_envs.mujoco.task import Task
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.02  # two 0.01 s physics steps per action; 1000 steps are 20 s
 #: The benchmark's reward: +0.1 for each step with the hand inside the goal region.
@@ -58,9 +62,8 @@ class ArmReacher(Task):
         # make goal_at several times slower; the speed also lives in an array for observation()
         self._orbit = (0.5, 0.4, 0.0, 0.0)
         self._speed = np.zeros(1)
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         model, data = physics.model, physics.data
         self._links = [physics.body_id(name) for name in LINKS]
         self._mocap = int(model.body_mocapid[physics.body_id("goal")])
@@ -73,7 +76,6 @@ class ArmReacher(Task):
             self._pieces += [data.xipos[body], data.xquat[body], velocity]
         self._pieces += [self._goal, self._hand, self._speed]
         self._body_type = int(mujoco.mjtObj.mjOBJ_BODY)
-        self._bound_to = physics
 
     def goal_at(self, time: float) -> tuple[float, float, float]:
         """The goal's centre at ``time`` seconds into the episode."""
@@ -87,8 +89,6 @@ class ArmReacher(Task):
         return self._orbit[2]
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
         data = physics.data
         data.qpos[:] = (
             rng.uniform(-math.pi, math.pi),
@@ -112,8 +112,6 @@ class ArmReacher(Task):
         physics.kinematics(velocities=True)  # link poses and velocities at the current instant
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         model, data = physics.model, physics.data
         for body, velocity in zip(self._links, self._velocities, strict=True):
             # angular then linear velocity of the link's centre of mass, world frame
@@ -122,8 +120,6 @@ class ArmReacher(Task):
 
     def hand_to_goal(self, physics: Physics) -> float:
         """Distance (m) from the hand to the goal's centre."""
-        if self._bound_to is not physics:
-            self._bind(physics)
         return distance(self._hand, self._goal)
 
     def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
@@ -205,24 +201,15 @@ class ArmReacherEnv(MujocoTaskEnv):
 
     def __init__(
         self,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "fixed",
         goal_radius: float = GOAL_RADIUS,
+        **render: Unpack[RenderOptions],
     ) -> None:
         task = ArmReacher(goal_radius)
         physics = Physics.from_asset("arm_reacher.xml")
         # The drawn goal sphere shows the region that pays.
         physics.model.geom_size[physics.model.geom("goal").id, 0] = task.goal_radius
-        super().__init__(
-            physics,
-            task,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-        )
+        super().__init__(physics, task, camera=camera, **render)
 
 
 def episodes_to_solve(

@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ddpg_envs.core import Tolerance
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import small_control
 from ddpg_envs.mujoco.task import Task
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.01  # one 0.01 s physics step per action, as the Control Suite's cartpole
 # Start-state noise of the Control Suite's cartpole.
@@ -40,19 +44,15 @@ class Cartpole(Task):
         self._small_velocity = Tolerance(margin=5.0)
         self._sparse_centered = Tolerance(bounds=SPARSE_CART_BOUNDS)
         self._sparse_upright = Tolerance(bounds=SPARSE_UPRIGHT_BOUNDS)
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         # Array indices of the two joints, looked up once per physics object.
         self._x = physics.joint_qpos_address("slider")
         self._theta = physics.joint_qpos_address("hinge")
         self._xdot = physics.joint_dof_address("slider")
         self._thetadot = physics.joint_dof_address("hinge")
-        self._bound_to = physics
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos = physics.data.qpos
         if self.swing_up:
             qpos[self._x] = SWING_UP_NOISE * rng.standard_normal()
@@ -63,8 +63,6 @@ class Cartpole(Task):
         physics.data.qvel[:] = SWING_UP_NOISE * rng.standard_normal(physics.model.nv)
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos, qvel = physics.data.qpos, physics.data.qvel
         theta = qpos[self._theta]
         return np.array(
@@ -100,8 +98,6 @@ class Cartpole(Task):
 
     def success(self, physics: Physics) -> bool:
         """Cart and pole in the success region (where the sparse reward is 1)."""
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos = physics.data.qpos
         centered = self._sparse_centered(float(qpos[self._x]))
         return centered * self._sparse_upright(math.cos(qpos[self._theta])) == 1.0
@@ -173,16 +169,8 @@ class CartpoleEnv(MujocoTaskEnv):
         self,
         swing_up: bool = True,
         sparse: bool = False,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "fixed",
+        **render: Unpack[RenderOptions],
     ) -> None:
-        super().__init__(
-            Physics.from_asset("cartpole.xml"),
-            Cartpole(swing_up=swing_up, sparse=sparse),
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-        )
+        task = Cartpole(swing_up=swing_up, sparse=sparse)
+        super().__init__(Physics.from_asset("cartpole.xml"), task, camera=camera, **render)

@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, small_control
-from ddpg_envs.mujoco.task import Task
+from ddpg_envs.mujoco.task import Task, perturbed_reference_state
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.01  # one 0.01 s physics step per action, as the Control Suite's cheetah
 #: Forward speed (m/s) of full reward, the Control Suite's; reward grows linearly up to it.
@@ -33,25 +38,15 @@ class Cheetah(Task):
         self._run = Tolerance(
             (RUN_SPEED, float("inf")), margin=RUN_SPEED, value_at_margin=0.0, sigmoid="linear"
         )
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         self._rootx_q = physics.joint_qpos_address("rootx")
         self._rootx_v = physics.joint_dof_address("rootx")
-        self._bound_to = physics
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
-        model, data = physics.model, physics.data
-        data.qpos[:] = model.qpos0 + rng.uniform(
-            -START_POSITION_NOISE, START_POSITION_NOISE, model.nq
-        )
-        data.qvel[:] = START_VELOCITY_NOISE * rng.standard_normal(model.nv)
+        perturbed_reference_state(physics, rng, START_POSITION_NOISE, START_VELOCITY_NOISE)
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         data = physics.data
         # Everything but the root's x position, which grows without bound and says nothing of
         # the gait (the Control Suite's and Gymnasium's choice).
@@ -59,8 +54,6 @@ class Cheetah(Task):
 
     def forward_velocity(self, physics: Physics) -> float:
         """Horizontal velocity of the torso's origin, m/s (positive = forward)."""
-        if self._bound_to is not physics:
-            self._bind(physics)
         return float(physics.data.qvel[self._rootx_v])
 
     def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
@@ -132,15 +125,11 @@ class CheetahEnv(MujocoTaskEnv):
     def __init__(
         self,
         stiff_joints: bool = True,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "side",
+        **render: Unpack[RenderOptions],
     ) -> None:
         physics = Physics.from_asset("cheetah.xml")
         if not stiff_joints:
             physics.model.jnt_stiffness[:] = 0.0
         self.stiff_joints = stiff_joints
-        super().__init__(
-            physics, Cheetah(), render_mode=render_mode, width=width, height=height, camera=camera
-        )
+        super().__init__(physics, Cheetah(), camera=camera, **render)

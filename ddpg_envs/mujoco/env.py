@@ -17,7 +17,7 @@ Shared behaviour of every MuJoCo task of this package:
 from __future__ import annotations
 
 import os
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypedDict
 
 import gymnasium as gym
 import numpy as np
@@ -36,6 +36,15 @@ RENDER_MODES = (
     if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
     else ["rgb_array"]
 )
+
+
+class RenderOptions(TypedDict, total=False):
+    """The rendering arguments that every MuJoCo env passes on to :class:`MujocoTaskEnv` as they
+    are (``camera`` too, with each env's own default)."""
+
+    render_mode: str | None
+    width: int
+    height: int
 
 
 class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -72,6 +81,7 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         self.physics = physics
         self.task = task
+        task.bind(physics)
         substeps = task.control_timestep / physics.timestep
         self.n_substeps = round(substeps)
         if self.n_substeps < 1 or abs(substeps - self.n_substeps) > 1e-6:
@@ -101,6 +111,12 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._pixel_renderer: OffscreenRenderer | None = None
         self._last_observation: np.ndarray | None = None
         self._needs_reset = True
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # A deep copy's task holds copies of the original's views into MjData, not views of
+        # the copy's own physics: bind it again.
+        self.__dict__.update(state)
+        self.task.bind(self.physics)
 
     @property
     def dt(self) -> float:

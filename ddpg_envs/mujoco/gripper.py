@@ -4,17 +4,20 @@ and ``GripperGoal``, the same task in the goal-conditioned form that HER trains 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from gymnasium import spaces
 
 from ddpg_envs.core import tolerance
 from ddpg_envs.mujoco import mujoco
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, small_control
 from ddpg_envs.mujoco.task import Task
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.02  # four 0.005 s physics steps per action
 ARM_JOINTS = ("shoulder", "elbow", "wrist", "finger_top", "finger_bottom")
@@ -54,9 +57,8 @@ class Gripper(Task):
         self.randomize = randomize
         self._reach = Tolerance((0.0, REACH_DISTANCE), margin=SHAPING_MARGIN)
         self._place = Tolerance((0.0, TARGET_RADIUS), margin=SHAPING_MARGIN)
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         model, data = physics.model, physics.data
         self._arm_q = [physics.joint_qpos_address(j) for j in ARM_JOINTS]
         self._arm_v = [physics.joint_dof_address(j) for j in ARM_JOINTS]
@@ -75,11 +77,8 @@ class Gripper(Task):
         self._mocap = int(model.body_mocapid[physics.body_id("target")])
         self._target = data.mocap_pos[self._mocap]  # live views
         self._grasp = data.site_xpos[physics.site_id("grasp")]
-        self._bound_to = physics
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos = physics.data.qpos
         if self.randomize:
             while True:  # rejection sampling: start with the arm clear of the floor
@@ -102,8 +101,6 @@ class Gripper(Task):
 
     def object_position(self, physics: Physics) -> tuple[float, float]:
         """(x, z) of the payload's centre."""
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos = physics.data.qpos
         return (
             float(qpos[self._obj_q]) + self._obj_origin[0],
@@ -111,18 +108,12 @@ class Gripper(Task):
         )
 
     def target_position(self, physics: Physics) -> tuple[float, float]:
-        if self._bound_to is not physics:
-            self._bind(physics)
         return float(self._target[0]), float(self._target[2])
 
     def grasp_position(self, physics: Physics) -> tuple[float, float]:
-        if self._bound_to is not physics:
-            self._bind(physics)
         return float(self._grasp[0]), float(self._grasp[2])
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos, qvel = physics.data.qpos, physics.data.qvel
         grasp, target, q, v = self._grasp, self._target, self._obj_q, self._obj_v
         obs = np.empty(21)
@@ -235,19 +226,11 @@ class GripperEnv(MujocoTaskEnv):
     def __init__(
         self,
         randomize: bool = False,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "fixed",
+        **render: Unpack[RenderOptions],
     ) -> None:
-        super().__init__(
-            Physics.from_asset("gripper.xml"),
-            Gripper(randomize=randomize),
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-        )
+        task = Gripper(randomize=randomize)
+        super().__init__(Physics.from_asset("gripper.xml"), task, camera=camera, **render)
 
 
 #: Entries of the flat observation that form GripperGoal's ``observation``: everything but the
@@ -295,6 +278,8 @@ class GripperGoalEnv(GripperEnv):
       by :class:`~ddpg_envs.wrappers.PixelObservation`.
     """
 
+    # Every argument named, no **render: the benchmark harness reads an env's defaults down its
+    # bases while a signature takes **kwargs, and GripperEnv's randomize=False is not this env's.
     def __init__(
         self,
         render_mode: str | None = None,

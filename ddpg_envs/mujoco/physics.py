@@ -7,6 +7,7 @@ state through it and sets the start state through it.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -34,6 +35,11 @@ class Physics:
         self.model = model
         self.data = mujoco.MjData(model)
         self._warning_counts = self.data.warning.number  # a live view, read every step
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # A copy's MjData is new: view its warning counters, not a copy of the original's.
+        self.__dict__.update(state)
+        self._warning_counts = self.data.warning.number
 
     @classmethod
     def from_asset(cls, filename: str) -> Physics:

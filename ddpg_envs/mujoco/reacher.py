@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, small_control
 from ddpg_envs.mujoco.task import Task
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.02  # two 0.01 s physics steps per action, the Control Suite reacher's 0.02 s
 JOINTS = ("shoulder", "elbow", "wrist")
@@ -38,9 +42,8 @@ class Reacher(Task):
     def __init__(self, random_target: bool = True) -> None:
         self.random_target = random_target
         self._near = Tolerance((0.0, TOUCH_DISTANCE), margin=NEAR_MARGIN, sigmoid="long_tail")
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         model = physics.model
         self._qpos = [physics.joint_qpos_address(j) for j in JOINTS]
         self._qvel = [physics.joint_dof_address(j) for j in JOINTS]
@@ -54,11 +57,8 @@ class Reacher(Task):
         # Live views into MjData: reading an element of a view costs less than an attribute chain.
         self._finger = physics.data.site_xpos[physics.site_id("fingertip")]
         self._target = physics.data.mocap_pos[self._mocap]
-        self._bound_to = physics
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos = physics.data.qpos
         for address, (low, high) in zip(self._qpos, self._limits, strict=False):
             qpos[address] = rng.uniform(low, high)
@@ -76,8 +76,6 @@ class Reacher(Task):
         physics.kinematics()
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         qpos, qvel = physics.data.qpos, physics.data.qvel
         q0, q1, q2 = qpos[self._qpos[0]], qpos[self._qpos[1]], qpos[self._qpos[2]]
         finger, target = self._finger, self._target
@@ -99,8 +97,6 @@ class Reacher(Task):
 
     def finger_to_target(self, physics: Physics) -> float:
         """Planar distance from the fingertip's centre to the target's centre, in metres."""
-        if self._bound_to is not physics:
-            self._bind(physics)
         finger, target = self._finger, self._target
         return math.hypot(target[0] - finger[0], target[1] - finger[1])
 
@@ -178,16 +174,8 @@ class ReacherEnv(MujocoTaskEnv):
     def __init__(
         self,
         random_target: bool = True,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "fixed",
+        **render: Unpack[RenderOptions],
     ) -> None:
-        super().__init__(
-            Physics.from_asset("reacher3.xml"),
-            Reacher(random_target=random_target),
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-        )
+        task = Reacher(random_target=random_target)
+        super().__init__(Physics.from_asset("reacher3.xml"), task, camera=camera, **render)

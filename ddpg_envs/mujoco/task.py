@@ -14,11 +14,28 @@ import numpy as np
 from ddpg_envs.mujoco.physics import Physics
 
 
+def perturbed_reference_state(
+    physics: Physics, rng: np.random.Generator, position_noise: float, velocity_noise: float
+) -> None:
+    """Sets the model's reference pose plus ``U(-position_noise, position_noise)`` on every
+    position coordinate, then every velocity to ``velocity_noise * N(0, 1)`` (drawn from
+    ``rng`` in that order)."""
+    model, data = physics.model, physics.data
+    data.qpos[:] = model.qpos0 + rng.uniform(-position_noise, position_noise, model.nq)
+    data.qvel[:] = velocity_noise * rng.standard_normal(model.nv)
+
+
 class Task(abc.ABC):
     """What an env asks of a task. Subclasses define one task family; variants are arguments."""
 
     #: Seconds of simulated time per agent step (a multiple of the model's timestep).
     control_timestep: float
+
+    def bind(self, physics: Physics) -> None:  # noqa: B027  (optional hook, not abstract)
+        """Looks up what the task reads in ``physics``, once: the addresses of named joints,
+        bodies and sites, and live views into its buffers. The env calls it when it is built and
+        again when its physics is replaced (a deep copy of the env); every other method is then
+        called with the physics bound last."""
 
     @abc.abstractmethod
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:

@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv
+from ddpg_envs.mujoco.env import MujocoTaskEnv, RenderOptions
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, small_control
-from ddpg_envs.mujoco.task import Task
+from ddpg_envs.mujoco.task import Task, perturbed_reference_state
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack  # typing's from Python 3.11
 
 CONTROL_TIMESTEP = 0.025  # ten 0.0025 s physics steps per action, the Control Suite walker's
 #: Torso-centre height (m) of full ``standing`` reward; the torso stands 1.25 m high.
@@ -49,45 +53,32 @@ class Walker(Task):
             value_at_margin=0.0,
             sigmoid="linear",
         )
-        self._bound_to: Physics | None = None
 
-    def _bind(self, physics: Physics) -> None:
+    def bind(self, physics: Physics) -> None:
         self._x_q = physics.joint_qpos_address("rootx")
         self._x_v = physics.joint_dof_address("rootx")
         self._z_q = physics.joint_qpos_address("rootz")
         self._pitch_q = physics.joint_qpos_address("rooty")
         # The root slides start at the torso's model position, so its height is this + rootz.
         self._z0 = float(physics.model.body("torso").pos[2])
-        self._bound_to = physics
 
     def initialize_episode(self, physics: Physics, rng: np.random.Generator) -> None:
-        if self._bound_to is not physics:
-            self._bind(physics)
+        perturbed_reference_state(physics, rng, START_POSITION_NOISE, START_VELOCITY_NOISE)
         model, data = physics.model, physics.data
-        data.qpos[:] = model.qpos0 + rng.uniform(
-            -START_POSITION_NOISE, START_POSITION_NOISE, model.nq
-        )
         # Keep the joints inside their limits: the knees rest at 0, their upper limit.
         for j in range(model.njnt):
             if model.jnt_limited[j]:
                 adr = model.jnt_qposadr[j]
                 data.qpos[adr] = np.clip(data.qpos[adr], *model.jnt_range[j])
         data.qpos[self._z_q] = 0.0  # feet on the floor, not in it
-        data.qvel[:] = START_VELOCITY_NOISE * rng.standard_normal(model.nv)
 
     def torso_height(self, physics: Physics) -> float:
-        if self._bound_to is not physics:
-            self._bind(physics)
         return self._z0 + float(physics.data.qpos[self._z_q])
 
     def torso_pitch(self, physics: Physics) -> float:
-        if self._bound_to is not physics:
-            self._bind(physics)
         return float(physics.data.qpos[self._pitch_q])
 
     def observation(self, physics: Physics) -> np.ndarray:
-        if self._bound_to is not physics:
-            self._bind(physics)
         data = physics.data
         obs = np.concatenate((data.qpos[self._x_q + 1 :], data.qvel))
         obs[0] += self._z0  # root z offset -> torso height above the floor
@@ -189,16 +180,8 @@ class WalkerEnv(MujocoTaskEnv):
     def __init__(
         self,
         move_speed: float = RUN_SPEED,
-        render_mode: str | None = None,
-        width: int = DEFAULT_RENDER_SIZE,
-        height: int = DEFAULT_RENDER_SIZE,
         camera: int | str | None = "side",
+        **render: Unpack[RenderOptions],
     ) -> None:
-        super().__init__(
-            Physics.from_asset("walker.xml"),
-            Walker(move_speed=move_speed),
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-        )
+        task = Walker(move_speed=move_speed)
+        super().__init__(Physics.from_asset("walker.xml"), task, camera=camera, **render)

@@ -1,5 +1,7 @@
-"""Behaviour shared by every id of the MuJoCo task suite: checker, seeding, bad input, faults."""
+"""Behaviour shared by every id of the MuJoCo task suite: checker, seeding, bad input, faults,
+copies."""
 
+import copy
 import math
 import warnings
 
@@ -108,6 +110,32 @@ def test_blown_up_state_ends_the_episode_with_physics_error(env_id):
     env.reset(seed=0)
     env.step(env.action_space.sample())  # reset recovers
     env.close()
+
+
+@pytest.mark.parametrize("env_id", SUITE_IDS)
+def test_a_deep_copy_continues_the_episode_on_its_own_physics(env_id):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=3)
+    env.step(np.zeros(env.action_space.shape, np.float32))
+    twin = copy.deepcopy(env)
+    shape = (10, *env.action_space.shape)
+    actions = np.random.default_rng(3).uniform(-0.2, 0.2, shape).astype(np.float32)
+    for action in actions:
+        mine, theirs = env.step(action), twin.step(action)
+        np.testing.assert_array_equal(flat(theirs[0]), flat(mine[0]))
+        assert theirs[1:4] == mine[1:4]
+    # The copy's task reads the copy's buffers, and only those.
+    before = flat(env.task.observation(env.physics))
+    for _ in range(3):
+        twin.step(np.ones(env.action_space.shape, np.float32))
+    np.testing.assert_array_equal(flat(env.task.observation(env.physics)), before)
+    assert not np.array_equal(flat(twin.task.observation(twin.physics)), before)
+    # ... and the copy's divergence check watches its own simulator.
+    twin.physics.data.qvel[:] = 1e12
+    assert "physics_error" in twin.step(np.zeros(env.action_space.shape, np.float32))[4]
+    assert "physics_error" not in env.step(np.zeros(env.action_space.shape, np.float32))[4]
+    env.close()
+    twin.close()
 
 
 @pytest.mark.parametrize(
