@@ -41,6 +41,17 @@ FAST_SLICES = 12
 FAST_STACKS = 6
 FAST_QUADS = 1
 
+# The ``model.vis`` settings (group, name) that apply() changes and restore() puts back.
+_CONTEXT_SETTINGS = (
+    ("quality", "offsamples"),
+    ("quality", "shadowsize"),
+    ("quality", "numslices"),
+    ("quality", "numstacks"),
+    ("quality", "numquads"),
+    ("global_", "offwidth"),
+    ("global_", "offheight"),
+)
+
 
 class _FastContextSettings:
     """Model settings read only when a GL context is made, swapped for the fast ones.
@@ -54,15 +65,7 @@ class _FastContextSettings:
     def __init__(self, model: mujoco.MjModel, width: int, height: int) -> None:
         self.model, self.width, self.height = model, width, height
         vis = model.vis
-        self._saved = (
-            vis.quality.offsamples,
-            vis.quality.shadowsize,
-            vis.quality.numslices,
-            vis.quality.numstacks,
-            vis.quality.numquads,
-            vis.global_.offwidth,
-            vis.global_.offheight,
-        )
+        self._saved = [getattr(getattr(vis, group), name) for group, name in _CONTEXT_SETTINGS]
         self._planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
         self._plane_spacing = model.geom_size[self._planes, 2].copy()
 
@@ -82,15 +85,8 @@ class _FastContextSettings:
 
     def restore(self) -> None:
         vis = self.model.vis
-        (
-            vis.quality.offsamples,
-            vis.quality.shadowsize,
-            vis.quality.numslices,
-            vis.quality.numstacks,
-            vis.quality.numquads,
-            vis.global_.offwidth,
-            vis.global_.offheight,
-        ) = self._saved
+        for (group, name), value in zip(_CONTEXT_SETTINGS, self._saved, strict=True):
+            setattr(getattr(vis, group), name, value)
         self.model.geom_size[self._planes, 2] = self._plane_spacing
 
 

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.arm_reacher import ArmReacherEnv
-from ddpg_envs.scripted.kinematics import damped_least_squares
+from ddpg_envs.scripted.kinematics import SiteDynamics, damped_least_squares
 
 
 class ArmReacherTrackingController:
@@ -32,23 +31,15 @@ class ArmReacherTrackingController:
         velocity_gain: float = 20.0,
         damping: float = 0.05,
     ) -> None:
-        self.physics = env.physics
-        model = env.physics.model
-        self.hand = env.physics.site_id("hand")
-        self.gears = model.actuator_gear[:, 0].copy()
+        self.dynamics = SiteDynamics(env.physics, "hand")
         self.gain, self.velocity_gain, self.damping = gain, velocity_gain, damping
-        self._jacp = np.zeros((3, model.nv))
-        self._full = np.zeros((model.nv, model.nv))
 
     def __call__(self, observation: np.ndarray) -> np.ndarray:
-        model, data = self.physics.model, self.physics.data
+        dynamics = self.dynamics
         goal, hand, speed = observation[26:29], observation[29:32], observation[32]
         goal_velocity = np.array([-speed * goal[1], speed * goal[0], 0.0])
         wanted = goal_velocity + self.gain * (goal - hand)
-        mujoco.mj_jacSite(model, data, self._jacp, None, self.hand)
-        jac = self._jacp
-        joint_velocity = damped_least_squares(jac, wanted, self.damping)
-        mujoco.mj_fullM(model, data, self._full)
-        inertia = np.diag(self._full)
-        torque = self.velocity_gain * inertia * (joint_velocity - data.qvel)
-        return np.clip(torque / self.gears, -1.0, 1.0).astype(np.float32)
+        joint_velocity = damped_least_squares(dynamics.jacobian(), wanted, self.damping)
+        inertia = np.diag(dynamics.inertia())
+        torque = self.velocity_gain * inertia * (joint_velocity - dynamics.physics.data.qvel)
+        return np.clip(torque / dynamics.gears, -1.0, 1.0).astype(np.float32)

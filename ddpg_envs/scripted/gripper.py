@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 
-from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.gripper import CONTROL_TIMESTEP, GripperEnv
-from ddpg_envs.scripted.kinematics import damped_least_squares
+from ddpg_envs.scripted.kinematics import SiteDynamics, damped_least_squares
 
 OPEN, CLOSE = -1.0, 1.0
 HAND_DOWN = math.pi / 2  # the sum of the arm angles with the hand pointing at the floor
@@ -44,17 +43,12 @@ class GripperGraspController:
         carry_time: float = 1.5,
         max_speed: float = 0.4,
     ) -> None:
-        self.physics = env.physics
-        model = env.physics.model
-        self.site = env.physics.site_id("grasp")
-        self.gears = model.actuator_gear[:, 0].copy()
+        self.dynamics = SiteDynamics(env.physics, "grasp")
         self.stiffness = stiffness
         self.damping = 2.0 * math.sqrt(stiffness)  # critically damped
         self.carry_steps = round(carry_time / CONTROL_TIMESTEP)
         self.max_step = max_speed * CONTROL_TIMESTEP
-        self._jacp = np.zeros((3, model.nv))
         self._task_jac = np.ones((3, 3))
-        self._inertia = np.zeros((model.nv, model.nv))
         self.reset()
 
     def reset(self) -> None:
@@ -98,19 +92,18 @@ class GripperGraspController:
         return self._arm_action(self._reference - grasp, fingers)
 
     def _arm_action(self, error: np.ndarray, fingers: float) -> np.ndarray:
-        model, data = self.physics.model, self.physics.data
-        mujoco.mj_jacSite(model, data, self._jacp, None, self.site)
+        dynamics = self.dynamics
+        data = dynamics.physics.data
         # Task coordinates (x, z of the grasp site, hand angle); the hand angle is the sum of
         # the three hinge angles, so its Jacobian row is all ones.
-        self._task_jac[:2] = self._jacp[[0, 2], :3]
+        self._task_jac[:2] = dynamics.jacobian()[[0, 2], :3]
         angle = float(data.qpos[0] + data.qpos[1] + data.qpos[2])
         task_error = np.array([error[0], error[1], HAND_DOWN - angle])
         task_velocity = self._task_jac @ data.qvel[:3]
         wanted = self.stiffness * task_error - self.damping * task_velocity  # accelerations
         accel = damped_least_squares(self._task_jac, wanted, TASK_DAMPING)
-        mujoco.mj_fullM(model, data, self._inertia)
-        torque = self._inertia[:3, :3] @ accel + data.qfrc_bias[:3]
+        torque = dynamics.inertia()[:3, :3] @ accel + data.qfrc_bias[:3]
         action = np.empty(5, dtype=np.float32)
-        action[:3] = np.clip(torque / self.gears[:3], -1.0, 1.0)
+        action[:3] = np.clip(torque / dynamics.gears[:3], -1.0, 1.0)
         action[3:] = fingers
         return action
