@@ -20,123 +20,36 @@ Commands:
 Every flag other than the command is passed to rl_zoo3 unchanged; rl_zoo3's ``-h`` lists them.
 """
 
+# The usage message is the docstring above; the commands' code is in ddpg_sb3.zoo.scripts
+# (rl_zoo3's scripts), validation, configs and main_job; ddpg_sb3.zoo.training trains from
+# Python with keyword arguments.
+
 from __future__ import annotations
 
 import argparse
-import contextlib
-import importlib.util
-import runpy
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
-import rl_zoo3.train
-
-from ddpg_sb3.zoo import configs
+from ddpg_sb3.zoo import configs, scripts
 from ddpg_sb3.zoo.algos import register
-from ddpg_sb3.zoo.config_files import CONFIG_DIR, config_file, shipped_algos
-from ddpg_sb3.zoo.manager import ZooExperimentManager
-from ddpg_sb3.zoo.validation import ConfigError, algo_of, load_config, validate_config
+from ddpg_sb3.zoo.config_files import CONFIG_DIR
+from ddpg_sb3.zoo.training import SetupError
+from ddpg_sb3.zoo.validation import ConfigError, algo_of, validate_config
 
-NAMESPACE_PREFIX = configs.NAMESPACE_PREFIX
-TRACK_INSTALL = 'pip install "ddpg-suite[track]"'
-
-
-def default_config(algo: str, env_id: str) -> Path | None:
-    """The package's config for ``algo`` when ``env_id`` is one of ours and the file exists."""
-    path = config_file(algo)
-    return path if env_id.startswith(NAMESPACE_PREFIX) and path.is_file() else None
-
-
-def _require_entry(path: Path, algo: str, env_id: str) -> None:
-    """Stops, saying why, when the package's ``path`` has no entry for ``env_id`` (rl_zoo3's
-    own error would only say that it has none)."""
-    if env_id in load_config(path):
-        return
-    reason = configs.unsupported_reason(algo, configs.task_of(env_id))
-    why = f"the {algo} recipe cannot train it ({reason})" if reason else "run generate-configs"
-    raise SystemExit(f"error: {path} has no entry for {env_id}: {why}; pass -conf FILE")
-
-
-@contextlib.contextmanager
-def _as_script(name: str, argv: Sequence[str]) -> Iterator[None]:
-    """Runs the body with ``sys.argv`` as rl_zoo3's script ``name`` would see it, and with our
-    experiment manager in ``rl_zoo3.train`` (restored afterwards, for in-process callers)."""
-    saved_argv, saved_manager = sys.argv, rl_zoo3.train.ExperimentManager
-    sys.argv = [name, *argv]
-    rl_zoo3.train.ExperimentManager = ZooExperimentManager  # type: ignore[misc]
-    try:
-        yield
-    finally:
-        sys.argv, rl_zoo3.train.ExperimentManager = saved_argv, saved_manager  # type: ignore[misc]
-
-
-def _preparse(argv: Sequence[str]) -> argparse.Namespace:
-    """The few rl_zoo3 flags this layer reads itself; everything else is left to rl_zoo3."""
-    parser = argparse.ArgumentParser(add_help=False)
-    parser.add_argument("--algo", default="ppo")  # rl_zoo3's default
-    parser.add_argument("--env", default="CartPole-v1")
-    parser.add_argument("-conf", "--conf-file", default=None)
-    parser.add_argument("--gym-packages", nargs="+", default=[])
-    parser.add_argument("--track", action="store_true")
-    args, _ = parser.parse_known_args(list(argv))
-    return args
+# The commands for in-process callers (examples, tests).
+enjoy = scripts.enjoy
+record_video = scripts.record_video
 
 
 def train(argv: Sequence[str]) -> Path | None:
-    """``rl_zoo3.train`` with ``ddpg_paper``, our ids, the config check and our manager;
-    returns the run folder (None for ``-optimize``, which writes reports, not a run)."""
-    register()
-    argv = list(argv)
-    if "-h" in argv or "--help" in argv:
-        with _as_script("rl_zoo3.train", argv):
-            rl_zoo3.train.train()
-        return None
-    args = _preparse(argv)
-    if args.track and importlib.util.find_spec("wandb") is None:
-        # rl_zoo3 would fail only after parsing, with a hint at the bare package.
-        raise SystemExit(f"error: --track needs Weights & Biases (wandb): {TRACK_INSTALL}")
-    for module in args.gym_packages:  # their ids must exist before the check
-        __import__(module)
-    config = args.conf_file
-    if config is None:
-        found = default_config(args.algo, args.env)
-        if found is not None:
-            _require_entry(found, args.algo, args.env)
-            config = str(found)
-            argv += ["-conf", config]
-            print(f"Using {config} (no -conf given)")
-        elif args.env.startswith(NAMESPACE_PREFIX):
-            # rl_zoo3 would look in its own hyperparams/, which has no entry for our ids.
-            raise SystemExit(
-                f"error: no -conf given and this package has no config for {args.algo!r} (it "
-                f"has {', '.join(shipped_algos())} in {CONFIG_DIR}): pass -conf FILE"
-            )
-    if config is not None and config.endswith((".yml", ".yaml")):
-        # Before anything is built: a bad key must not cost an env and a model first.
-        validate_config(config, args.algo)
-    ZooExperimentManager.last_save_path = None
-    with _as_script("rl_zoo3.train", argv):
-        rl_zoo3.train.train()
-    optimizing = "-optimize" in argv or "--optimize-hyperparameters" in argv
-    run_dir = ZooExperimentManager.last_save_path
-    return None if optimizing or run_dir is None else Path(run_dir)
-
-
-def enjoy(argv: Sequence[str]) -> None:
-    """``rl_zoo3.enjoy`` with ``ddpg_paper`` and our ids."""
-    register()
-    import rl_zoo3.enjoy
-
-    with _as_script("rl_zoo3.enjoy", argv):
-        rl_zoo3.enjoy.enjoy()
-
-
-def record_video(argv: Sequence[str]) -> None:
-    """``rl_zoo3.record_video`` (a script without a function) with ``ddpg_paper`` and our ids."""
-    register()
-    with _as_script("rl_zoo3.record_video", argv):
-        runpy.run_module("rl_zoo3.record_video", run_name="__main__")
+    """The ``train`` command in this process: :func:`ddpg_sb3.zoo.scripts.train`, stopping
+    with the reason where the run cannot start as asked; returns the run folder (None for
+    ``-optimize``)."""
+    try:
+        return scripts.train(argv)
+    except SetupError as exc:
+        raise SystemExit(f"error: {exc}") from None
 
 
 def check(argv: Sequence[str]) -> int:
@@ -201,23 +114,23 @@ def main(argv: Sequence[str] | None = None) -> None:
     command, rest = argv[0], argv[1:]
     try:
         if command == "train":
-            train(rest)
+            scripts.train(rest)
         elif command == "optimize":
-            train(["-optimize", *rest])
+            scripts.train(["-optimize", *rest])
         elif command == "enjoy":
-            enjoy(rest)
+            scripts.enjoy(rest)
         elif command == "record-video":
-            record_video(rest)
+            scripts.record_video(rest)
         elif command == "check":
             raise SystemExit(check(rest))
         elif command == "generate-configs":
-            from ddpg_sb3.zoo.configs import main as generate
-
-            generate(rest)
+            configs.main(rest)
         else:
-            from ddpg_sb3.zoo.main_job import main as main_job
+            from ddpg_sb3.zoo.main_job import main as main_job  # (matplotlib: only here)
 
             main_job(rest)
+    except SetupError as exc:
+        raise SystemExit(f"error: {exc}") from None
     except ConfigError as exc:
         # The problems are the message; a traceback into the checker would only hide them.
         print(f"error: {exc}", file=sys.stderr)

@@ -13,7 +13,8 @@ benchmarks/results/main_job/). The cart-pole tasks, on their 0.01 s control step
 hundred thousand steps.
 
 Training is rl_zoo3's (progress bar, periodic evaluation, checkpoints); the final evaluation runs
-SB3's ``evaluate_policy`` on rl_zoo3's test env; the video is rl_zoo3's ``record_video``.
+SB3's ``evaluate_policy`` on rl_zoo3's test env; the video is recorded as rl_zoo3's
+``record_video`` records it (:mod:`ddpg_sb3.zoo.training` has the three steps).
 
 Budget: ``PaperDDPG`` collects 10k warm-up steps without updates, then does one gradient step per
 env step; with one torch thread a free CPU core runs about 120-180 of them per second for the
@@ -32,52 +33,22 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rl_zoo3.utils import ALGOS, EnvironmentName, create_test_env, get_saved_hyperparams
-from stable_baselines3.common.evaluation import evaluate_policy
 
-from ddpg_sb3.zoo import cli
 from ddpg_sb3.zoo.algos import ALGO_NAME
 from ddpg_sb3.zoo.configs import NAMESPACE_PREFIX
 from ddpg_sb3.zoo.report import plot_learning_curve
+from ddpg_sb3.zoo.training import evaluate, record_video, train
 
 DEFAULT_ENV = "ddpg_envs/FixedReacher-v0"
 DEFAULT_BUDGET = 40_000
 
 
-def evaluate(
-    run_dir: Path, algo: str, env_id: str, n_episodes: int, seed: int
-) -> tuple[list[float], list[int]]:
-    """Returns and lengths of ``n_episodes`` deterministic episodes of the run's final model, on
-    the env rl_zoo3 rebuilds from the run's saved config (wrappers, env_kwargs, normalization)."""
-    env_name = EnvironmentName(env_id)
-    hyperparams, stats_path = get_saved_hyperparams(str(run_dir / env_name))
-    env_kwargs: dict[str, Any] = hyperparams.pop("env_kwargs", None) or {}
-    env = create_test_env(
-        env_id,
-        n_envs=1,
-        stats_path=stats_path,
-        seed=seed,
-        should_render=False,
-        hyperparams=hyperparams,
-        env_kwargs=env_kwargs,
-    )
-    # No replay memory is needed to act: a 1-transition buffer instead of the saved 1e6.
-    model = ALGOS[algo].load(run_dir / f"{env_name}.zip", env=env, buffer_size=1)
-    try:
-        returns, lengths = evaluate_policy(
-            model, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True
-        )
-    finally:
-        env.close()
-    return [float(r) for r in returns], [int(n) for n in lengths]  # type: ignore[union-attr]
-
-
-def video_size_kwargs(env_id: str, size: int) -> list[str]:
-    """rl_zoo3 ``--env-kwargs`` for ``size`` x ``size`` frames: every ``ddpg_envs`` id takes
-    ``width`` and ``height``; other envs render at their own size."""
+def video_size_kwargs(env_id: str, size: int) -> dict[str, Any]:
+    """env_kwargs for ``size`` x ``size`` frames: every ``ddpg_envs`` id takes ``width`` and
+    ``height``; other envs render at their own size."""
     if not env_id.startswith(NAMESPACE_PREFIX):
-        return []
-    return ["--env-kwargs", f"width:{size}", f"height:{size}"]
+        return {}
+    return {"width": size, "height": size}
 
 
 def final_evaluation(run_dir: Path, n_timesteps: int) -> tuple[list[float], list[int]] | None:
@@ -113,16 +84,19 @@ def main(argv: Sequence[str]) -> None:
     args = parser.parse_args(list(argv))
 
     start = time.perf_counter()
-    train_argv = [
-        *("--algo", args.algo, "--env", args.env, "-n", str(args.n_timesteps)),
-        *("-f", args.log_folder, "--seed", str(args.seed), "--num-threads", str(args.num_threads)),
-        *("--eval-freq", str(args.eval_freq), "--eval-episodes", str(args.eval_episodes)),
-        *("--save-freq", str(args.save_freq), "-P"),
-    ]
-    if args.conf_file is not None:
-        train_argv += ["-conf", args.conf_file]
-    run_dir = cli.train(train_argv)
-    assert run_dir is not None
+    run_dir = train(
+        args.algo,
+        args.env,
+        n_timesteps=args.n_timesteps,
+        log_folder=args.log_folder,
+        conf_file=args.conf_file,
+        seed=args.seed,
+        num_threads=args.num_threads,
+        eval_freq=args.eval_freq,
+        eval_episodes=args.eval_episodes,
+        save_freq=args.save_freq,
+        progress=True,
+    )
     train_seconds = time.perf_counter() - start
 
     # The last periodic evaluation is of the final model when the budget is a multiple of
@@ -134,18 +108,15 @@ def main(argv: Sequence[str]) -> None:
     curve = plot_learning_curve(
         run_dir, run_dir / "learning_curve.png", f"{args.algo} on {args.env} (seed {args.seed})"
     )
-    exp_id = run_dir.name.rsplit("_", 1)[1]
-    video_dir = run_dir / "videos"
-    cli.record_video(
-        [
-            *("--algo", args.algo, "--env", args.env, "-f", args.log_folder),
-            *("--exp-id", exp_id, "-n", str(args.video_steps), "--seed", str(args.seed + 2)),
-            *("-o", str(video_dir), "--no-render"),
-            # Our envs render at a size given to the constructor; a smaller frame is cheaper.
-            *(video_size_kwargs(args.env, args.video_size)),
-        ]
+    video = record_video(
+        run_dir,
+        args.algo,
+        args.env,
+        n_steps=args.video_steps,
+        seed=args.seed + 2,
+        # Our envs render at a size given to the constructor; a smaller frame is cheaper.
+        env_kwargs=video_size_kwargs(args.env, args.video_size),
     )
-    videos = sorted(video_dir.glob("*.mp4"))
     summary = {
         "algo": args.algo,
         "env": args.env,
@@ -160,7 +131,7 @@ def main(argv: Sequence[str]) -> None:
         "eval_mean": float(np.mean(returns)),
         "eval_std": float(np.std(returns)),
         "learning_curve": str(curve),
-        "video": str(videos[-1]) if videos else None,
+        "video": str(video) if video.is_file() else None,
     }
     (run_dir / "main_job.json").write_text(json.dumps(summary, indent=2) + "\n")
 

@@ -9,8 +9,6 @@
   always save ``VecNormalize`` statistics (PPO's configs normalize), and ``-i`` loads them.
 - ``-i`` resumes: training continues the step counter of the loaded model and runs only the part
   of the budget (``n_timesteps`` or ``-n``) that is left, instead of the whole budget again.
-- The run folder of the last manager made is kept in :attr:`ZooExperimentManager.last_save_path`
-  so that a caller of ``rl_zoo3.train.train()`` (which returns nothing) can find its outputs.
 
 A second run never overwrites a first: rl_zoo3 gives every run a new folder
 ``<log folder>/<algo>/<env>_<id + 1>``, and a resumed run is a new run with a new folder.
@@ -21,7 +19,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import Any
 
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3.common.base_class import BaseAlgorithm
@@ -47,12 +45,6 @@ def checkpoint_companion(model_path: str, kind: str) -> str | None:
 
 class ZooExperimentManager(ExperimentManager):
     """``ExperimentManager`` with YAML noise mappings, checkpointed replay buffers and resume."""
-
-    last_save_path: ClassVar[str | None] = None
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        ZooExperimentManager.last_save_path = self.save_path
 
     def _preprocess_action_noise(
         self, hyperparams: dict[str, Any], saved_hyperparams: dict[str, Any], env: VecEnv
