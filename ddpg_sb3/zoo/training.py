@@ -29,7 +29,7 @@ from rl_zoo3.utils import ALGOS, EnvironmentName, create_test_env, get_saved_hyp
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.utils import set_random_seed
-from stable_baselines3.common.vec_env import VecVideoRecorder
+from stable_baselines3.common.vec_env import VecEnv, VecVideoRecorder
 
 from ddpg_sb3.zoo import configs
 from ddpg_sb3.zoo.algos import register
@@ -152,26 +152,33 @@ def train(
     return Path(manager.save_path)
 
 
-def evaluate(
-    run_dir: Path, algo: str, env_id: str, n_episodes: int, seed: int
-) -> tuple[list[float], list[int]]:
-    """Returns and lengths of ``n_episodes`` deterministic episodes of the run's final model, on
-    the env rl_zoo3 rebuilds from the run's saved config (wrappers, env_kwargs, normalization)."""
-    register()
-    env_name = EnvironmentName(env_id)
-    hyperparams, stats_path = get_saved_hyperparams(str(run_dir / env_name))
-    env_kwargs: dict[str, Any] = hyperparams.pop("env_kwargs", None) or {}
-    env = create_test_env(
+def _run_env(
+    run_dir: Path, env_id: str, seed: int, env_kwargs: dict[str, Any] | None = None
+) -> VecEnv:
+    """One env as rl_zoo3 rebuilds it from the run's saved config (wrappers, normalization),
+    with ``env_kwargs`` (default: the config's)."""
+    hyperparams, stats_path = get_saved_hyperparams(str(run_dir / EnvironmentName(env_id)))
+    saved_kwargs = hyperparams.pop("env_kwargs", None) or {}
+    return create_test_env(
         env_id,
         n_envs=1,
         stats_path=stats_path,
         seed=seed,
         should_render=False,
         hyperparams=hyperparams,
-        env_kwargs=env_kwargs,
+        env_kwargs=saved_kwargs if env_kwargs is None else env_kwargs,
     )
+
+
+def evaluate(
+    run_dir: Path, algo: str, env_id: str, n_episodes: int, seed: int
+) -> tuple[list[float], list[int]]:
+    """Returns and lengths of ``n_episodes`` deterministic episodes of the run's final model, on
+    the env rl_zoo3 rebuilds from the run's saved config (wrappers, env_kwargs, normalization)."""
+    register()
+    env = _run_env(run_dir, env_id, seed)
     # No replay memory is needed to act: a 1-transition buffer instead of the saved 1e6.
-    model = ALGOS[algo].load(run_dir / f"{env_name}.zip", env=env, buffer_size=1)
+    model = ALGOS[algo].load(run_dir / f"{EnvironmentName(env_id)}.zip", env=env, buffer_size=1)
     try:
         returns, lengths = evaluate_policy(
             model, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True
@@ -210,17 +217,10 @@ def record_video(
     model_path = run_dir / f"{env_name}.zip"
     print(f"Loading {model_path}")
     set_random_seed(seed)
-    hyperparams, stats_path = get_saved_hyperparams(str(run_dir / env_name))
     # as rl_zoo3's script: the command line's env_kwargs (args.yml), not the config's
     saved = _saved_args(run_dir / env_name).get("env_kwargs") or {}
-    env = create_test_env(
-        env_id,
-        n_envs=1,
-        stats_path=stats_path,
-        seed=seed,
-        should_render=False,
-        hyperparams=hyperparams,
-        env_kwargs={**saved, **(env_kwargs or {}), "render_mode": "rgb_array"},
+    env = _run_env(
+        run_dir, env_id, seed, {**saved, **(env_kwargs or {}), "render_mode": "rgb_array"}
     )
     load_kwargs: dict[str, Any] = {"seed": seed}  # reseeds the env as rl_zoo3's script does
     if issubclass(ALGOS[algo], OffPolicyAlgorithm):
