@@ -14,6 +14,8 @@ keys are derived from the same places rl_zoo3 sends them:
 
 and the types from their annotations (``int``, ``float | Schedule``, ``list[int] | None``, ...),
 read with the YAML conversions rl_zoo3 applies (``"lin_1e-3"`` schedules, lists for tuples).
+Values the constructors reject themselves with a clear message (``learning_rate`` for
+``ddpg_paper``, a rate string not of the form ``lin_<x>``) are left to them.
 
 Every problem names the file, the entry and the key; :class:`ConfigError` lists all of them.
 """
@@ -28,6 +30,7 @@ import re
 import types
 import typing
 from collections.abc import Callable
+from collections.abc import Set as AbstractSet
 from pathlib import Path
 from typing import Any
 
@@ -43,18 +46,18 @@ from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE, noise_mapping_errors
 from ddpg_sb3.zoo.config_files import TASK_RECIPE_FILES
 
 # Keys rl_zoo3's ExperimentManager consumes itself, with the YAML types it accepts.
-ZOO_KEYS: dict[str, tuple[Any, ...]] = {
-    "n_timesteps": (int, float),
-    "n_envs": (int,),
-    "normalize": (bool, dict),
-    "env_kwargs": (dict,),
-    "monitor_kwargs": (dict,),
-    "frame_stack": (int,),
-    "env_wrapper": (str, list, dict, type(None)),
-    "vec_env_wrapper": (str, list, dict, type(None)),
-    "callback": (str, list, dict, type(None)),
-    "noise_type": (str, type(None)),
-    "noise_std": (int, float),
+ZOO_KEYS: dict[str, Any] = {
+    "n_timesteps": int | float,
+    "n_envs": int,
+    "normalize": bool | dict,
+    "env_kwargs": dict,
+    "monitor_kwargs": dict,
+    "frame_stack": int,
+    "env_wrapper": str | list | dict | None,
+    "vec_env_wrapper": str | list | dict | None,
+    "callback": str | list | dict | None,
+    "noise_type": str | None,
+    "noise_std": float,
 }
 REQUIRED_KEYS = ("n_timesteps", "policy")
 # Constructor parameters rl_zoo3 fills from the command line: a YAML value would be passed twice.
@@ -66,10 +69,7 @@ PASSED_BY_ZOO = {
     "tensorboard_log": "set it with -tb/--tensorboard-log",
     "_init_setup_model": "private to SB3",
 }
-# Keys rl_zoo3 turns from "lin_<value>" strings into schedules (ExperimentManager).
-SCHEDULE_KEYS = {"learning_rate", "clip_range", "clip_range_vf", "delta_std"}
-# ... and those PaperDDPG reads the same way itself.
-PAPER_SCHEDULE_KEYS = {"actor_learning_rate", "critic_learning_rate"}
+# The schedule strings rl_zoo3 (and PaperDDPG) turn into linear schedules.
 SCHEDULE_RE = re.compile(r"^lin_[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 NOISE_TYPES = ("normal", OU_NOISE)
 # Entries rl_zoo3 looks up besides env ids.
@@ -86,18 +86,12 @@ BUFFER_POSITIONAL = {
     "optimize_memory_usage",
     "env",
 }
-# Per-algorithm keys that exist in the signature but must not be used, and why.
-FORBIDDEN_KEYS: dict[str, dict[str, str]] = {
-    ALGO_NAME: {
-        "learning_rate": "ddpg_paper has separate rates: use actor_learning_rate and "
-        "critic_learning_rate",
-    },
-}
 
 
 @dataclasses.dataclass(frozen=True)
 class Problem:
-    """One problem of a config file."""
+    """One problem of a config file: where (``entry`` and ``key`` of ``file``; ``"-"`` for the
+    whole file or the whole entry) and what (``message``)."""
 
     file: str
     entry: str
@@ -143,7 +137,7 @@ def _annotation(func: Callable[..., Any], param: inspect.Parameter) -> Any:
     return annotation
 
 
-def parameters(func: Callable[..., Any], skip: set[str] = frozenset()) -> Parameters:  # type: ignore[assignment]
+def parameters(func: Callable[..., Any], skip: AbstractSet[str] = frozenset()) -> Parameters:
     """Keyword parameters of ``func`` (a class means its ``__init__``, following ``**kwargs``
     into the base classes, as ``super().__init__(**kwargs)`` does)."""
     found: dict[str, Any] = {}
@@ -222,61 +216,65 @@ def _type_problem(tp: Any, value: Any) -> str:
     return f"wrong type: expected {type_name(tp)}, got {type(value).__name__} {value!r}"
 
 
+def _value_problem(tp: Any, value: Any) -> str | None:
+    """What is wrong with the YAML ``value`` for the annotation ``tp``; None when nothing."""
+    if isinstance(value, str) and accepts(tp, "lin_0.001") and not SCHEDULE_RE.match(value):
+        # Where a schedule is accepted, a "lin_" string is one, as is a string of no other type.
+        if value.startswith("lin_") or not accepts(tp, value):
+            return f"a schedule string must look like 'lin_0.001', got {value!r}"
+    return None if accepts(tp, value) else _type_problem(tp, value)
+
+
+def _hint(key: str, known: collections.abc.Iterable[str]) -> str:
+    close = difflib.get_close_matches(key, list(known), n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def _zoo_eval(expression: str) -> Any:
+    """``expression`` evaluated as rl_zoo3 evaluates ``replay_buffer_class`` (in its
+    exp_manager module)."""
+    return eval(expression, vars(rl_zoo3.exp_manager))
+
+
 class _EntryChecker:
-    """Checks one entry of one file for one algorithm."""
+    """Checks one entry (a mapping) of one file for one algorithm."""
 
     def __init__(
-        self, file: str, entry: str, algo: str, algo_class: type[BaseAlgorithm], hyperparams: Any
+        self,
+        file: str,
+        entry: str,
+        algo: str,
+        algo_class: type[BaseAlgorithm],
+        hyperparams: dict[str, Any],
     ) -> None:
         self.file, self.entry, self.algo, self.algo_class = file, entry, algo, algo_class
-        self.hyperparams = hyperparams if isinstance(hyperparams, dict) else {}
+        self.hyperparams = hyperparams
         self.problems: list[Problem] = []
 
     def problem(self, key: str, message: str) -> None:
         self.problems.append(Problem(self.file, self.entry, key, message))
 
-    def check(self, hyperparams: Any) -> list[Problem]:
-        if not isinstance(hyperparams, dict):
-            self.problem(
-                "-", f"an entry must be a mapping of keys, got {type(hyperparams).__name__}"
-            )
-            return self.problems
+    def check(self) -> list[Problem]:
         constructor = parameters(self.algo_class, skip={"self", "policy_kwargs"})
+        accepted = {**constructor.types, **ZOO_KEYS}
         for key in REQUIRED_KEYS:
-            if key not in hyperparams:
+            if key not in self.hyperparams:
                 self.problem(key, "missing (rl_zoo3 needs it)")
-        for key, value in hyperparams.items():
-            self.check_key(str(key), value, constructor)
-        if "noise_type" in hyperparams and "noise_std" not in hyperparams:
+        for key, value in self.hyperparams.items():
+            key = str(key)
+            special = getattr(self, f"check_{key}", None)
+            if key in PASSED_BY_ZOO:
+                self.problem(key, f"not allowed in a config: {PASSED_BY_ZOO[key]}")
+            elif special is not None:
+                special(value)
+            elif key not in accepted:
+                hint = _hint(key, sorted(set(accepted) - set(PASSED_BY_ZOO) - {"self"}))
+                self.problem(key, f"unknown key for {self.algo} ({self.algo_class.__name__}){hint}")
+            elif (problem := _value_problem(accepted[key], value)) is not None:
+                self.problem(key, problem)
+        if "noise_type" in self.hyperparams and "noise_std" not in self.hyperparams:
             self.problem("noise_std", "missing: rl_zoo3 needs it with noise_type")
         return self.problems
-
-    def check_key(self, key: str, value: Any, constructor: Parameters) -> None:
-        special = getattr(self, f"check_{key}", None)
-        if key in FORBIDDEN_KEYS.get(self.algo, {}):
-            self.problem(key, FORBIDDEN_KEYS[self.algo][key])
-        elif key in PASSED_BY_ZOO:
-            self.problem(key, f"not allowed in a config: {PASSED_BY_ZOO[key]}")
-        elif special is not None:
-            special(value)
-        elif key in ZOO_KEYS:
-            if not isinstance(value, ZOO_KEYS[key]) or (
-                isinstance(value, bool) and bool not in ZOO_KEYS[key]
-            ):
-                expected = " or ".join(type_name(t) for t in ZOO_KEYS[key])
-                self.problem(
-                    key, f"wrong type: expected {expected}, got {type(value).__name__} {value!r}"
-                )
-        elif key not in constructor.types:
-            known = sorted({*ZOO_KEYS, *constructor.types} - set(PASSED_BY_ZOO) - {"self"})
-            close = difflib.get_close_matches(key, known, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            self.problem(key, f"unknown key for {self.algo} ({self.algo_class.__name__}){hint}")
-        elif key in (SCHEDULE_KEYS | PAPER_SCHEDULE_KEYS) and isinstance(value, str):
-            if not SCHEDULE_RE.match(value):
-                self.problem(key, f"a schedule string must look like 'lin_0.001', got {value!r}")
-        elif not accepts(constructor.types[key], value):
-            self.problem(key, _type_problem(constructor.types[key], value))
 
     def resolve_policy(self, name: str) -> type | None:
         if name in self.algo_class.policy_aliases:
@@ -299,28 +297,19 @@ class _EntryChecker:
             )
 
     def check_policy_kwargs(self, value: Any) -> None:
-        if not isinstance(value, dict):
-            self.problem(
-                "policy_kwargs",
-                _type_problem(dict, value) + " (write a YAML mapping, not a string to eval)",
-            )
-            return
         # The entry's policy (check_policy reports it when it does not resolve).
         name = self.hyperparams.get("policy")
         policy = self.resolve_policy(name) if isinstance(name, str) else None
-        if policy is None:
-            return
-        self.check_kwargs(
-            "policy_kwargs", value, parameters(policy, skip=POLICY_POSITIONAL), policy.__name__
-        )
+        accepted = None if policy is None else parameters(policy, skip=POLICY_POSITIONAL)
+        note = " (write a YAML mapping, not a string to eval)"
+        self.check_kwargs("policy_kwargs", value, accepted, getattr(policy, "__name__", ""), note)
 
     def check_replay_buffer_class(self, value: Any) -> None:
         if not isinstance(value, str):
             self.problem("replay_buffer_class", _type_problem(str, value))
             return
         try:
-            # rl_zoo3 evaluates this string in its exp_manager module: check it the same way.
-            buffer = eval(value, vars(rl_zoo3.exp_manager))
+            buffer = _zoo_eval(value)
         except Exception as exc:
             self.problem("replay_buffer_class", f"rl_zoo3 cannot evaluate {value!r}: {exc}")
             return
@@ -328,23 +317,34 @@ class _EntryChecker:
             self.problem("replay_buffer_class", f"{value!r} is not a replay buffer class")
 
     def check_replay_buffer_kwargs(self, value: Any) -> None:
-        if not isinstance(value, dict):
-            self.problem("replay_buffer_kwargs", _type_problem(dict, value))
-            return
         name = self.hyperparams.get("replay_buffer_class")
         try:
-            buffer = (
-                eval(name, vars(rl_zoo3.exp_manager)) if isinstance(name, str) else ReplayBuffer
-            )
+            buffer = _zoo_eval(name) if isinstance(name, str) else ReplayBuffer
         except Exception:  # reported by check_replay_buffer_class
+            buffer = None
+        accepted = parameters(buffer, skip=BUFFER_POSITIONAL) if isinstance(buffer, type) else None
+        self.check_kwargs("replay_buffer_kwargs", value, accepted, getattr(buffer, "__name__", ""))
+
+    def check_env_kwargs(self, value: Any) -> None:
+        accepted = env_parameters(self.entry) if self.entry in gym.registry else None
+        self.check_kwargs("env_kwargs", value, accepted, self.entry)
+
+    def check_kwargs(
+        self, key: str, value: Any, accepted: Parameters | None, owner: str, note: str = ""
+    ) -> None:
+        """A mapping of keyword arguments for ``owner``, whose parameters are ``accepted``
+        (None where they cannot be known: then only the mapping is checked)."""
+        if not isinstance(value, dict):
+            self.problem(key, _type_problem(dict, value) + note)
             return
-        if isinstance(buffer, type):
-            self.check_kwargs(
-                "replay_buffer_kwargs",
-                value,
-                parameters(buffer, skip=BUFFER_POSITIONAL),
-                buffer.__name__,
-            )
+        if accepted is None:
+            return
+        for name, item in value.items():
+            if accepted.unknown(name):
+                hint = _hint(str(name), accepted.types)
+                self.problem(f"{key}.{name}", f"unknown key for {owner}{hint}")
+            elif (problem := _value_problem(accepted.types.get(name, Any), item)) is not None:
+                self.problem(f"{key}.{name}", problem)
 
     def check_action_noise(self, value: Any) -> None:
         if self.algo != ALGO_NAME:
@@ -375,27 +375,6 @@ class _EntryChecker:
                 f"action_noise: {{type: {OU_NOISE}, sigma: 0.2}}",
             )
 
-    def check_env_kwargs(self, value: Any) -> None:
-        if not isinstance(value, dict):
-            self.problem("env_kwargs", _type_problem(dict, value))
-            return
-        if self.entry not in gym.registry:
-            return
-        accepted = env_parameters(self.entry)
-        if accepted is not None:
-            self.check_kwargs("env_kwargs", value, accepted, self.entry)
-
-    def check_kwargs(
-        self, key: str, value: dict[str, Any], accepted: Parameters, owner: str
-    ) -> None:
-        for name, item in value.items():
-            if accepted.unknown(name):
-                close = difflib.get_close_matches(str(name), list(accepted.types), n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
-                self.problem(f"{key}.{name}", f"unknown key for {owner}{hint}")
-            elif name in accepted.types and not accepts(accepted.types[name], item):
-                self.problem(f"{key}.{name}", _type_problem(accepted.types[name], item))
-
 
 def env_parameters(env_id: str) -> Parameters | None:
     """Keyword parameters of the entry point of ``env_id``; for a wrapper entry point with
@@ -422,10 +401,12 @@ def env_parameters(env_id: str) -> Parameters | None:
 def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Problem]:
     """Problems of one entry of ``file`` for ``algo`` (a key of rl_zoo3's ``ALGOS``)."""
     if entry not in gym.registry and entry not in SPECIAL_ENTRIES:
-        close = difflib.get_close_matches(entry, list(gym.registry), n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = _hint(entry, gym.registry)
         return [Problem(file, entry, "-", f"{entry!r} is not a registered environment id{hint}")]
-    return _EntryChecker(file, entry, algo, ALGOS[algo], hyperparams).check(hyperparams)
+    if not isinstance(hyperparams, dict):
+        message = f"an entry must be a mapping of keys, got {type(hyperparams).__name__}"
+        return [Problem(file, entry, "-", message)]
+    return _EntryChecker(file, entry, algo, ALGOS[algo], hyperparams).check()
 
 
 def load_config(path: str | Path) -> dict[str, Any]:

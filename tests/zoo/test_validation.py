@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import textwrap
@@ -10,6 +11,7 @@ from pathlib import Path
 import pytest
 
 import ddpg_envs  # noqa: F401
+from ddpg_sb3 import PaperDDPG
 from ddpg_sb3.zoo.algos import ALGO_NAME, register
 from ddpg_sb3.zoo.validation import ConfigError, Problem, accepts, validate_config
 
@@ -50,7 +52,6 @@ def only(found: list[Problem], key: str) -> Problem:
         ("train_freq: [1, 2]", "train_freq", ["wrong type"]),
         ("actor_learning_rate: lin_x", "actor_learning_rate", ["lin_0.001"]),
         ("seed: 3", "seed", ["--seed"]),
-        ("learning_rate: 0.001", "learning_rate", ["actor_learning_rate"]),
         ("n_envs: two", "n_envs", ["wrong type"]),
         ("policy_kwargs: 'dict(batch_norm=False)'", "policy_kwargs", ["mapping"]),
         ("policy_kwargs: {batch_norm: 1}", "policy_kwargs.batch_norm", ["wrong type", "bool"]),
@@ -113,6 +114,39 @@ def test_stock_algorithm_keys_come_from_its_constructor(tmp_path: Path) -> None:
         "actor_learning_rate",
     ]
     assert [p.key for p in problems(path, "td3")] == ["actor_learning_rate"]
+
+
+def test_schedule_strings_are_checked_where_rl_zoo3_converts_them(tmp_path: Path) -> None:
+    path = write(
+        tmp_path, f"{ENV}:\n  n_timesteps: 1000\n  policy: MlpPolicy\n  learning_rate: lin_x\n"
+    )
+    problem = only(problems(path, "td3"), "learning_rate")
+    assert "a schedule string must look like 'lin_0.001'" in problem.message
+    path.write_text(
+        f"{ENV}:\n  n_timesteps: 1000\n  policy: MlpPolicy\n  learning_rate: lin_1e-3\n"
+    )
+    validate_config(path, "td3")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"learning_rate": 0.001}, "pass actor_learning_rate and critic_learning_rate"),
+        ({"actor_learning_rate": "fast"}, "must look like 'lin_1e-4', got 'fast'"),
+    ],
+)
+def test_what_paper_ddpg_checks_is_left_to_it(
+    tmp_path: Path, kwargs: dict[str, object], words: str
+) -> None:
+    """PaperDDPG's own checks, with their own clear messages, stop the run when the model is
+    built, before any step; the config check does not repeat them."""
+    lines = "".join(f"\n  {key}: {value}" for key, value in kwargs.items())
+    validate_config(
+        write(tmp_path, f"{ENV}:\n  n_timesteps: 1000\n  policy: PaperMlpPolicy{lines}\n"),
+        ALGO_NAME,
+    )
+    with pytest.raises((TypeError, ValueError), match=re.escape(words)):
+        PaperDDPG("PaperMlpPolicy", ENV, **kwargs)
 
 
 def test_missing_required_keys(tmp_path: Path) -> None:
