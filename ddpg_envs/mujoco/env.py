@@ -38,6 +38,15 @@ RENDER_MODES = (
 )
 
 
+def observation_box(size: int) -> spaces.Box:
+    """The float64 box of ``size`` observation entries that every MuJoCo env uses.
+
+    MuJoCo flags any state beyond ``mjMAXVAL`` as a divergence, which ends the episode, so these
+    finite bounds hold for every observation an agent sees.
+    """
+    return spaces.Box(-mujoco.mjMAXVAL, mujoco.mjMAXVAL, shape=(size,), dtype=np.float64)
+
+
 class RenderOptions(TypedDict, total=False):
     """The rendering arguments that every MuJoCo env passes on to :class:`MujocoTaskEnv` as they
     are (``camera`` too, with each env's own default)."""
@@ -94,10 +103,7 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
         nu = physics.model.nu
         self.action_space = spaces.Box(-1.0, 1.0, shape=(nu,), dtype=np.float32)
         obs_size = task.observation(physics).shape[0]
-        # MuJoCo flags any state beyond mjMAXVAL as a divergence, which ends the episode, so
-        # these finite bounds hold for every observation an agent sees.
-        bound = mujoco.mjMAXVAL
-        self.observation_space = spaces.Box(-bound, bound, shape=(obs_size,), dtype=np.float64)
+        self.observation_space = observation_box(obs_size)
         self._check_action = ActionChecker(self.action_space, type(self).__name__)
 
         self.render_mode = render_mode

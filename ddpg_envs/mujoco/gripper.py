@@ -10,8 +10,12 @@ import numpy as np
 from gymnasium import spaces
 
 from ddpg_envs.core import tolerance
-from ddpg_envs.mujoco import mujoco
-from ddpg_envs.mujoco.env import DEFAULT_RENDER_SIZE, MujocoTaskEnv, RenderOptions
+from ddpg_envs.mujoco.env import (
+    DEFAULT_RENDER_SIZE,
+    MujocoTaskEnv,
+    RenderOptions,
+    observation_box,
+)
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.shaping import Tolerance, small_control
 from ddpg_envs.mujoco.task import Task
@@ -282,6 +286,7 @@ class GripperGoalEnv(GripperEnv):
     # bases while a signature takes **kwargs, and GripperEnv's randomize=False is not this env's.
     def __init__(
         self,
+        *,
         render_mode: str | None = None,
         width: int = DEFAULT_RENDER_SIZE,
         height: int = DEFAULT_RENDER_SIZE,
@@ -298,16 +303,11 @@ class GripperGoalEnv(GripperEnv):
             model = self.physics.model
             model.geom_group[model.geom("target").id] = HIDDEN_GROUP
             model.site_group[self.physics.site_id("target")] = HIDDEN_GROUP
-        bound = mujoco.mjMAXVAL
-
-        def box(size: int) -> spaces.Box:
-            return spaces.Box(-bound, bound, shape=(size,), dtype=np.float64)
-
         self.observation_space = spaces.Dict(
             {
-                "observation": box(GOAL_OBSERVATION.stop - GOAL_OBSERVATION.start),
-                "achieved_goal": box(2),
-                "desired_goal": box(2),
+                "observation": observation_box(GOAL_OBSERVATION.stop - GOAL_OBSERVATION.start),
+                "achieved_goal": observation_box(2),
+                "desired_goal": observation_box(2),
             }
         )
 
