@@ -17,7 +17,7 @@ from ddpg_sb3.zoo.algos import ALGO_NAME
 CONFIG_PACKAGE = "ddpg_sb3.zoo_configs"
 # Files of one task's own recipe, named after it (not after an algorithm), and the algorithm
 # each is for; every other file is named after its algorithm (td3.yml).
-TASK_RECIPE_FILES = {"ddpg_armreacher": ALGO_NAME}
+TASK_RECIPE_FILES = {"ddpg_armreacher": ALGO_NAME, "ppo_armreacher": "ppo"}
 # A source tree run without an install (``PYTHONPATH=.``) has no package of that name.
 _SOURCE_DIR = Path(__file__).resolve().parents[2] / "zoo_configs"
 
