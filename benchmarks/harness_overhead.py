@@ -21,7 +21,8 @@ from pathlib import Path
 
 import torch as th
 
-from ddpg_sb3.bench import RunConfig, execute_run, runner
+from ddpg_sb3.bench import RunConfig, execute_run
+from ddpg_sb3.bench import run as run_module
 from ddpg_sb3.bench.spec import CONFIG_DIR, deep_merge
 from ddpg_sb3.bench.store import RunStore
 from ddpg_sb3.zoo.algos import register
@@ -71,24 +72,24 @@ def main() -> None:
         # Bare: the same rl_zoo3-built model, plain learn().
         store = RunStore(Path(tmp) / "bare")
         store.folder.mkdir()
-        manager = runner._manager(run, store, None)
+        manager = run_module._manager(run, store, None)
         model, _ = manager.setup_experiment()
         start = time.perf_counter()
         model.learn(args.steps)
         bare = time.perf_counter() - start
 
         totals: dict[str, float] = {}
-        runner.evaluate = timed(runner.evaluate, totals, "eval")
-        runner.BenchCallback.checkpoint = timed(
-            runner.BenchCallback.checkpoint, totals, "checkpoint"
+        run_module.evaluate = timed(run_module.evaluate, totals, "eval")
+        run_module.BenchCallback.checkpoint = timed(
+            run_module.BenchCallback.checkpoint, totals, "checkpoint"
         )
         # The callback's own cost per step, timed directly (a whole-run difference drowns in
         # the noise of a shared machine): the hooks SB3 calls, less evaluations and checkpoints.
         for hook in ("_on_step", "_on_rollout_start", "_on_training_end"):
             setattr(
-                runner.BenchCallback,
+                run_module.BenchCallback,
                 hook,
-                timed(getattr(runner.BenchCallback, hook), totals, "hooks"),
+                timed(getattr(run_module.BenchCallback, hook), totals, "hooks"),
             )
         folder = Path(tmp) / "harness"
         start = time.perf_counter()

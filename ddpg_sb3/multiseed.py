@@ -560,7 +560,7 @@ def train_seeds(
     ``total_steps`` env steps, evaluating every agent at step 0, then at the first rollout
     boundary at or past every ``eval_every`` steps, and at the end, as the benchmark harness
     does: ``eval_episodes`` deterministic episodes on a separate env per seed, seeded with its
-    eval seed (default ``seed + 10_000``, the harness's) every time.
+    eval seed (default ``seed + EVAL_SEED_OFFSET``, the harness's) every time.
 
     :param env_id: env id (or a factory of fresh envs, for training and evaluation alike)
     :param seeds: one agent per seed

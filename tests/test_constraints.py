@@ -8,7 +8,7 @@ from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 from packaging.version import Version
 
-from ddpg_sb3.bench.store import VERSIONED_PACKAGES
+from ddpg_sb3.bench.provenance import VERSIONED_PACKAGES
 
 ROOT = Path(__file__).resolve().parents[1]
 

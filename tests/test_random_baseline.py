@@ -16,10 +16,10 @@ import ddpg_envs  # noqa: F401  (registers the ids)
 from ddpg_envs.planning import normalized_score, random_policy_returns, random_scores
 from ddpg_envs.planning.random_policy import DEFAULT_EPISODES, default_ids, measure
 from ddpg_envs.planning.score import markdown_table, reference_scores
-from ddpg_sb3.bench import report, results
+from ddpg_sb3.bench import report, scores
 from ddpg_sb3.bench.baselines import missing_baselines, random_baselines
-from ddpg_sb3.bench.spec import env_settings
 from ddpg_sb3.bench.store import BaselineCache
+from ddpg_sb3.signatures import builds_registered_env
 
 FIXED_REACHER = "ddpg_envs/FixedReacher-v0"
 FIXED_REACHER_PIXELS = "ddpg_envs/FixedReacherPixels-v0"
@@ -66,7 +66,7 @@ def test_normalized_score_and_the_report_normalize_a_return_alike(env_id, tmp_pa
     # A folder's own record of a table id (as written before the table existed) is not read.
     BaselineCache(baselines).write(env_id, {"env": env_id, "episodes": 5, "mean": 143.0})
     evaluations = pd.DataFrame({"env": [env_id], "return": [500.0]})
-    normalize = results.normalizer(evaluations, baselines, baseline_episodes=100)
+    normalize = scores.normalizer(evaluations, baselines, baseline_episodes=100)
     assert normalize.random[env_id] == TABLE[env_id]["mean"]
     assert normalize.random_episodes[env_id] == DEFAULT_EPISODES
     assert "random_scores()" in report.random_source_text(normalize)
@@ -91,8 +91,7 @@ def test_the_harness_measures_only_what_the_table_lacks(tmp_path):
 
 
 def _builds_registered_env(record: dict) -> bool:
-    kwargs = record.get("env_kwargs") or {}
-    return not kwargs or env_settings(record["env"], kwargs) == env_settings(record["env"])
+    return builds_registered_env(record["env"], record.get("env_kwargs"))
 
 
 def test_committed_runs_folders_recorded_the_tables_returns():

@@ -13,17 +13,17 @@ In Python::
     bench.write_report(spec.runs_dir)
 
 Modules: :mod:`~ddpg_sb3.bench.spec` (the spec format and its checks),
-:mod:`~ddpg_sb3.bench.runner` (one run: training, evaluation, checkpoints, resume),
-:mod:`~ddpg_sb3.bench.store` (the files of a run folder), :mod:`~ddpg_sb3.bench.engine` (Ray),
+:mod:`~ddpg_sb3.bench.run` (one run: training, evaluation, checkpoints, resume),
+:mod:`~ddpg_sb3.bench.store` (the files of a run folder), :mod:`~ddpg_sb3.bench.sweep` (Ray),
 :mod:`~ddpg_sb3.bench.baselines` (random policy, planner), :mod:`~ddpg_sb3.bench.episodes`
-(training-episode logs, "solved" marks), :mod:`~ddpg_sb3.bench.results`,
+(training-episode logs, "solved" marks), :mod:`~ddpg_sb3.bench.scores`,
 :mod:`~ddpg_sb3.bench.aggregate` and :mod:`~ddpg_sb3.bench.report` (the report).
 """
 
-from ddpg_sb3.bench.engine import SweepResult, plan, run_sweep
 from ddpg_sb3.bench.report import write_report
-from ddpg_sb3.bench.runner import execute_run
+from ddpg_sb3.bench.run import execute_run
 from ddpg_sb3.bench.spec import SUITES, RunConfig, Spec, SpecError, load_spec
+from ddpg_sb3.bench.sweep import SweepResult, plan, run_sweep
 
 __all__ = [
     "SUITES",

@@ -6,7 +6,7 @@ The random policy's return of a task is stored once, in the package:
 ``ddpg_envs.planning.random_scores()`` (100 episodes per id, ``python -m ddpg_envs.planning
 random``), the same number ``ddpg_envs.planning.normalized_score()`` uses. It normalizes every
 run of an id it has whose ``env_kwargs`` build the registered env (none, or values equal to the
-defaults; :func:`~ddpg_sb3.bench.spec.env_settings` compares them).
+defaults; :func:`ddpg_sb3.signatures.builds_registered_env` compares them).
 
 For any other env (an id the table lacks, such as ``Pendulum-v1``, or runs whose ``env_kwargs``
 change the env) the baseline is measured here with the same protocol (``episodes`` episodes of
@@ -39,6 +39,7 @@ from ddpg_envs.planning.random_policy import (
     summary,
 )
 from ddpg_sb3.bench.store import BaselineCache, RunStore
+from ddpg_sb3.signatures import builds_registered_env
 
 #: Where a record of :func:`stored_random_baselines` comes from (its ``"source"``).
 STORED_SOURCE = f"ddpg_envs/planning/{RANDOM_SCORES_FILE.name}"
@@ -50,17 +51,13 @@ def stored_random_baselines(
     """Env id -> the package's stored random-policy record (``mean``, ``episodes``, ``returns``,
     ..., and ``"source"``), for the ids of ``env_ids`` that ``ddpg_envs.planning.random_scores()``
     has and whose ``env_kwargs[env_id]`` (default none) build the registered env."""
-    # Imported here: the spec module pulls in rl_zoo3, which a baseline task on a Ray worker
-    # (write_random_baseline) does not need.
-    from ddpg_sb3.bench.spec import env_settings
-
     table = random_scores()
     found = {}
     for env_id in env_ids:
         if env_id not in table:
             continue
         kwargs = dict((env_kwargs or {}).get(env_id) or {})
-        if kwargs and env_settings(env_id, kwargs) != env_settings(env_id):
+        if not builds_registered_env(env_id, kwargs):
             continue
         found[env_id] = {"env": env_id, "env_kwargs": {}, **table[env_id], "source": STORED_SOURCE}
     return found

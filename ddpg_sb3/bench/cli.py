@@ -54,7 +54,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         return
     try:
         spec = load_spec(args.spec, args.runs_dir)
-        from ddpg_sb3.bench.engine import plan, run_sweep
+        from ddpg_sb3.bench.sweep import plan, run_sweep
 
         states = plan(spec)
     except SpecError as exc:

@@ -43,7 +43,7 @@ from ddpg_envs import registry
 from ddpg_sb3.bench import episodes as episode_scores
 from ddpg_sb3.bench.aggregate import aggregate_table, mean_band, performance_profiles
 from ddpg_sb3.bench.baselines import runs_env_kwargs
-from ddpg_sb3.bench.results import (
+from ddpg_sb3.bench.scores import (
     BASELINES_DIR,
     BEST_RUN,
     PLANNER,

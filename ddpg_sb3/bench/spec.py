@@ -53,22 +53,20 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
-import functools
-import inspect
-import json
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import yaml
-from gymnasium.envs.registration import load_env_creator
 from rl_zoo3.utils import ALGOS, EnvironmentName
 
 from ddpg_envs import registry
+from ddpg_sb3.multiseed import EVAL_SEED_OFFSET
+from ddpg_sb3.problems import Problem, ProblemsError
 from ddpg_sb3.zoo.algos import ALGO_NAME, register
 from ddpg_sb3.zoo.config_files import CONFIG_DIR
-from ddpg_sb3.zoo.validation import Problem, check_entry
+from ddpg_sb3.zoo.validation import check_entry
 
 DEFAULT_RUNS_ROOT = Path("runs")
 DEFAULT_EVAL = {"every": 10_000, "episodes": 5}
@@ -111,103 +109,18 @@ def _suites() -> dict[str, list[str]]:
 SUITES = _suites()
 
 
-class SpecError(ValueError):
+class SpecError(ProblemsError):
     """A benchmark spec has problems; ``problems`` lists them all."""
 
-    def __init__(self, problems: list[Problem]) -> None:
-        self.problems = problems
-        lines = "\n".join(f"  {p}" for p in problems)
-        super().__init__(f"invalid benchmark spec ({len(problems)} problem(s)):\n{lines}")
+    what = "benchmark spec"
 
 
 # Identity keys that run folders written before they existed lack, with the value they had.
 IDENTITY_DEFAULTS: dict[str, Any] = {"episode_log": False}
-# Identity keys that such folders lack with no known value: not compared where not recorded.
-UNRECORDED_IDENTITY = frozenset({"env_settings"})
 # ddpg_paper hyper-parameters that zoo configs began to spell out after folders were recorded,
 # with the value such a folder's runs had (the constructor's default then): a spec that pins
 # that value resumes the folder, one that takes today's default (another run) does not.
 RECORDED_BEFORE_HYPERPARAMS: dict[str, Any] = {"actor_pre_tanh_l2": 0.0}
-
-
-def _without_env_kwargs(hyperparams: Any) -> Any:
-    if not isinstance(hyperparams, Mapping):
-        return hyperparams
-    return {k: v for k, v in hyperparams.items() if k != "env_kwargs"}
-
-
-def _entry_point_defaults(entry_point: Any) -> tuple[dict[str, Any], set[str]]:
-    """(defaults, names) of an entry point's keyword parameters. A class whose ``__init__``
-    takes ``**kwargs`` passes them on to its base (as ``JengaPlaceEnv`` to ``JengaEnv``), so
-    the base's defaults count too, down the MRO while each level takes ``**kwargs``."""
-    defaults: dict[str, Any] = {}
-    names: set[str] = set()
-    signatures = [inspect.signature(entry_point)]
-    if inspect.isclass(entry_point):
-        signatures += [inspect.signature(base.__init__) for base in entry_point.__mro__[1:-1]]
-    for level, signature in enumerate(signatures):
-        parameters = signature.parameters.values()
-        if level == 0:
-            names = {p.name for p in parameters if p.kind is not inspect.Parameter.VAR_KEYWORD}
-        for p in parameters:
-            if p.default is not inspect.Parameter.empty:
-                defaults.setdefault(p.name, p.default)
-        if all(p.kind is not inspect.Parameter.VAR_KEYWORD for p in parameters):
-            break
-    return defaults, names
-
-
-@functools.cache
-def _env_settings(env_id: str, env_kwargs_json: str) -> dict[str, Any]:
-    spec = gym.spec(env_id)
-    entry_point = spec.entry_point
-    if isinstance(entry_point, str):
-        entry_point = load_env_creator(entry_point)
-    given = {**spec.kwargs, **json.loads(env_kwargs_json)}
-    defaults, names = _entry_point_defaults(entry_point)
-    settings = {**defaults, **given, "max_episode_steps": spec.max_episode_steps}
-    inner = given.get("env_id")  # a wrapper's env (pixels), made with the keys it passes on
-    if isinstance(inner, str) and inner in gym.registry:
-        passed_on = {k: v for k, v in given.items() if k not in names}
-        settings["env"] = _env_settings(inner, json.dumps(passed_on, sort_keys=True))
-    # As run.json will read it back (tuples as lists), so that a record compares equal.
-    return json.loads(json.dumps(settings, sort_keys=True, default=repr))
-
-
-def env_settings(env_id: str, env_kwargs: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """Everything the env ``env_id`` is built with: the entry point's keyword defaults (and
-    its bases' where it passes ``**kwargs`` on), then the registered kwargs, then
-    ``env_kwargs``, and the time limit (``max_episode_steps``); a wrapper's env is nested under
-    ``"env"``, with the keys the wrapper passes on. A run folder records them, so that a
-    changed env default is seen before a resume. It is a fingerprint read from signatures, not
-    from a built env: what a wrapper sets on its env itself (the pixel wrapper's render mode and
-    frame size) is not in it; render-only arguments (``width``, ``height``) are."""
-    return _env_settings(env_id, json.dumps(dict(env_kwargs or {}), sort_keys=True))
-
-
-def _flat(settings: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    flat: dict[str, Any] = {}
-    for key, value in settings.items():
-        if isinstance(value, Mapping):
-            flat.update(_flat(value, f"{prefix}{key}."))
-        else:
-            flat[f"{prefix}{key}"] = value
-    return flat
-
-
-def _settings_difference(recorded: Mapping[str, Any], current: Mapping[str, Any]) -> str:
-    """The env settings that differ, one ``key: folder -> spec`` each (nested keys dotted)."""
-    old, new = _flat(recorded), _flat(current)
-
-    def shown(flat: dict[str, Any], key: str) -> str:
-        return repr(flat[key]) if key in flat else "(absent)"
-
-    changed = [
-        f"{key}: {shown(old, key)} -> {shown(new, key)}"
-        for key in sorted(set(old) | set(new))
-        if key not in old or key not in new or old[key] != new[key]
-    ]
-    return "env_settings differ (folder -> spec): " + ", ".join(changed)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -250,7 +163,7 @@ class RunConfig:
     def eval_seed(self) -> int:
         """Seed of every evaluation of this run: the same start states at every evaluation
         (curves compare policies, not luck), shared by every algorithm of one seed index."""
-        return 10_000 + self.seed
+        return self.seed + EVAL_SEED_OFFSET
 
     def identity(self) -> dict[str, Any]:
         """What must not change for a run folder to be resumed (the budget may grow); an
@@ -264,38 +177,26 @@ class RunConfig:
             "eval_episodes": self.eval_episodes,
             "hyperparams": self.hyperparams,
             "episode_log": self.episode_log,
-            "env_settings": env_settings(self.env_id, self.env_kwargs),
         }
 
     def differences(self, record: Mapping[str, Any]) -> list[str]:
         """How a run folder's recorded configuration differs from this one, in the keys that
         must not change (empty when the folder can be resumed with this configuration). Keys
-        newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`) or,
-        without one, are not compared (:data:`UNRECORDED_IDENTITY`); so do hyper-parameters
-        newer than it (:data:`RECORDED_BEFORE_HYPERPARAMS`)."""
+        newer than a folder's record count as their defaults (:data:`IDENTITY_DEFAULTS`), and
+        so do hyper-parameters newer than it (:data:`RECORDED_BEFORE_HYPERPARAMS`). An env is
+        named by its versioned id: a change to an env that can move a learning curve gets a new
+        id, so the id is all a folder compares of it."""
         identity = self.identity()
-        if "env_settings" in record:
-            # The settings say what env was built: env_kwargs that build the same env (say, an
-            # old default pinned after the default changed) are the same run.
-            identity["hyperparams"] = _without_env_kwargs(self.hyperparams)
-            record = {**record, "hyperparams": _without_env_kwargs(record.get("hyperparams"))}
         recorded_hyperparams = record.get("hyperparams")
         if self.algo == ALGO_NAME and isinstance(recorded_hyperparams, Mapping):
             # Only keys this spec sets: a record without one that the spec leaves out too was
             # written by the same code (no key, the same default).
-            spec_keys = identity["hyperparams"] or {}
-            before = {k: v for k, v in RECORDED_BEFORE_HYPERPARAMS.items() if k in spec_keys}
+            before = {k: v for k, v in RECORDED_BEFORE_HYPERPARAMS.items() if k in self.hyperparams}
             record = {**record, "hyperparams": {**before, **recorded_hyperparams}}
         found = []
         for key, value in identity.items():
-            if key in UNRECORDED_IDENTITY and key not in record:
-                continue
             recorded = record.get(key, IDENTITY_DEFAULTS.get(key))
-            if recorded == value:
-                continue
-            if key == "env_settings":
-                found.append(_settings_difference(recorded, value))
-            else:
+            if recorded != value:
                 found.append(f"{key}: {recorded!r} in the folder, {value!r} in the spec")
         return found
 
@@ -305,7 +206,6 @@ class RunConfig:
             **dataclasses.asdict(self),
             "key": self.key,
             "eval_seed": self.eval_seed,
-            "env_settings": env_settings(self.env_id, self.env_kwargs),
         }
 
 

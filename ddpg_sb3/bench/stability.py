@@ -2,7 +2,7 @@
 
 A run's final evaluation hides a collapse that happened before it and a lucky last evaluation
 hides one that is about to happen. Beside the final score the report shows, per run (all
-normalized as the final score is, see :mod:`ddpg_sb3.bench.results`):
+normalized as the final score is, see :mod:`ddpg_sb3.bench.scores`):
 
 - ``last_fifth``: the mean score of the run's last 20% of evaluations (at least one);
 - ``best``: the best score of its evaluations after its first update (evaluations up to
@@ -24,7 +24,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from ddpg_sb3.bench.results import Normalizer
+from ddpg_sb3.bench.scores import Normalizer
 
 LAST_FRACTION = 0.2
 """The share of a run's evaluations, counted from its last, that ``last_fifth`` averages."""
@@ -41,7 +41,7 @@ def run_stability(
     learning_starts: Mapping[tuple[str, str, int], int | None] | None = None,
 ) -> pd.DataFrame:
     """One row per run of ``scores`` (the output of
-    :func:`~ddpg_sb3.bench.results.final_scores`) with :data:`STABILITY_COLUMNS`.
+    :func:`~ddpg_sb3.bench.scores.final_scores`) with :data:`STABILITY_COLUMNS`.
     ``learning_starts`` maps (algo, env, seed) to the run's first update step (missing or
     None: every evaluation counts for ``best``)."""
     rows = []

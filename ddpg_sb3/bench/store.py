@@ -31,23 +31,19 @@ import io
 import json
 import math
 import os
-import platform
 import shutil
 import socket
-import subprocess
-import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from ddpg_sb3.bench.episodes import EPISODE_COLUMNS
+from ddpg_sb3.bench.provenance import command_line, git_state, machine_info, package_versions
 
-REPO = Path(__file__).resolve().parents[2]
 CSV_COLUMNS = (
     "algo",
     "env",
@@ -61,17 +57,6 @@ CSV_COLUMNS = (
     # Share of the evaluation's episodes whose last step had info["is_success"]; empty for a
     # task without success and in files written before the column existed (read as NaN).
     "success_rate",
-)
-VERSIONED_PACKAGES = (
-    "ddpg-suite",
-    "stable_baselines3",
-    "rl_zoo3",
-    "torch",
-    "numpy",
-    "gymnasium",
-    "mujoco",
-    "pybullet",
-    "ray",
 )
 
 
@@ -168,93 +153,6 @@ def keep_csv_rows_until(
     return [r for r in rows if r["step"] > step]
 
 
-def package_versions() -> dict[str, str | None]:
-    """Installed versions of the packages a result depends on, and Python's."""
-    versions: dict[str, str | None] = {"python": sys.version.split()[0]}
-    for name in VERSIONED_PACKAGES:
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = None
-    return versions
-
-
-# Environment variables that choose the float kernels of torch (ATen, MKL, oneDNN) and numpy.
-# Measured: holding ATen, MKL, oneDNN and numpy to AVX2 on an AVX-512 machine changes a run's
-# returns (ATen alone does not). MKL_CBWR pins MKL's code path, so it belongs here too.
-KERNEL_ENV_VARS = (
-    "ATEN_CPU_CAPABILITY",
-    "MKL_ENABLE_INSTRUCTIONS",
-    "MKL_CBWR",
-    "ONEDNN_MAX_CPU_ISA",
-    "NPY_DISABLE_CPU_FEATURES",
-)
-
-
-def machine_info() -> dict[str, Any]:
-    """The machine a result came from: the same commit, versions and seed give other numbers on
-    another CPU (float kernels differ), so a run records its CPU, its AVX extensions, the kernel
-    levels torch and numpy use, and the environment variables that choose them."""
-    import torch
-
-    cpu = platform.processor() or None
-    flags: list[str] = []
-    with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-            elif line.startswith("flags"):
-                flags = sorted(f for f in line.split(":", 1)[1].split() if f.startswith("avx"))
-                break
-    return {
-        "platform": platform.platform(),
-        "cpu": cpu,
-        "cpus": os.cpu_count(),
-        "cpu_avx_flags": flags,
-        "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
-        "numpy_simd": _numpy_simd_targets(),
-        "kernel_env": {name: os.environ[name] for name in KERNEL_ENV_VARS if name in os.environ},
-    }
-
-
-def _numpy_simd_targets() -> list[str] | None:
-    """numpy's dispatched SIMD targets that are enabled on this CPU (None where numpy does not
-    expose them; the module is private, the same one ``numpy.show_runtime`` reads)."""
-    try:
-        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
-    except ImportError:
-        return None
-    return [target for target in __cpu_dispatch__ if __cpu_features__.get(target)]
-
-
-def git_state(repo: Path = REPO) -> dict[str, Any]:
-    """The commit of the source tree and whether tracked files differ from it (None where the
-    package does not run from a git checkout, e.g. on a cluster node with a wheel)."""
-    try:
-        commit = subprocess.run(
-            ["git", "-C", str(repo), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=10,
-        ).stdout.strip()
-        status = subprocess.run(
-            ["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=10,
-        ).stdout
-    except (OSError, subprocess.SubprocessError):
-        return {"commit": None, "dirty": None}
-    return {"commit": commit, "dirty": bool(status.strip())}
-
-
-def command_line() -> str:
-    """The command that started this process (the driver's, for runs started by Ray)."""
-    return " ".join(getattr(sys, "orig_argv", sys.argv))
-
-
 @dataclass(frozen=True)
 class Checkpoint:
     """A complete checkpoint folder (model, buffer, VecNormalize statistics, random state)."""
@@ -285,6 +183,26 @@ def _evaluation_cells(row: dict[str, Any]) -> dict[str, Any]:
     rate = row.get("success_rate")
     missing = rate is None or rate == "" or math.isnan(float(rate))
     return {**row, "success_rate": "" if missing else rate}
+
+
+#: Where a run folder stands against a budget (:meth:`RunStore.status`).
+PENDING, RESUMABLE, FINISHED, STRANDED = "pending", "resumable", "finished", "stranded"
+
+
+@dataclass(frozen=True)
+class RunStatus:
+    """Where a run folder stands against a budget.
+
+    ``state`` is :data:`PENDING` (nothing trained yet), :data:`RESUMABLE` (a checkpoint below
+    the budget), :data:`FINISHED` (trained to the budget; ``step`` is its final step) or
+    :data:`STRANDED` (finished at a smaller budget, and without the checkpoint to continue
+    from: committed results carry none).
+    """
+
+    state: str
+    step: int = 0
+    checkpoint: Checkpoint | None = None
+    marked_done: bool = False  # done.json records the budget (a kill can prevent that write)
 
 
 class RunStore:
@@ -458,6 +376,20 @@ class RunStore:
 
     def done(self) -> dict[str, Any] | None:
         return read_json(self.done_json)
+
+    def status(self, budget: int) -> RunStatus:
+        """Where this folder's run stands against ``budget`` steps."""
+        done = self.done()
+        checkpoint = self.latest_checkpoint()
+        if done is not None and done["steps"] >= budget:
+            return RunStatus(FINISHED, done["steps"], checkpoint, marked_done=True)
+        if checkpoint is not None and checkpoint.step >= budget:
+            return RunStatus(FINISHED, checkpoint.step, checkpoint)
+        if checkpoint is not None:
+            return RunStatus(RESUMABLE, checkpoint.step, checkpoint)
+        if done is not None:
+            return RunStatus(STRANDED, done["steps"])
+        return RunStatus(PENDING)
 
     def mark_done(self, info: dict[str, Any]) -> None:
         write_json(self.done_json, info)

@@ -16,7 +16,7 @@ from bench_helpers import start_and_kill
 
 from ddpg_envs.mujoco import arm_reacher
 from ddpg_sb3.bench import execute_run, load_spec
-from ddpg_sb3.bench import results as results_module
+from ddpg_sb3.bench import scores as scores_module
 from ddpg_sb3.bench.episodes import EPISODE_COLUMNS, SOLVED, EpisodeLog, summary
 from ddpg_sb3.bench.report import write_report
 from ddpg_sb3.bench.store import BaselineCache, RunStore
@@ -196,7 +196,7 @@ def _write_arm_runs(runs_dir: Path) -> None:
 def test_report_marks_the_episodes_until_solved(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(results_module, "planner_returns", lambda env_ids: {})
+    monkeypatch.setattr(scores_module, "planner_returns", lambda env_ids: {})
     runs_dir = tmp_path / "runs"
     _write_arm_runs(runs_dir)
     path = write_report(runs_dir, reps=50)

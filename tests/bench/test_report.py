@@ -13,7 +13,7 @@ from rliable import metrics
 
 from ddpg_sb3.bench import baselines as baselines_module
 from ddpg_sb3.bench import report as report_module
-from ddpg_sb3.bench import results
+from ddpg_sb3.bench import scores
 from ddpg_sb3.bench.aggregate import (
     aggregate_table,
     interval_estimate,
@@ -92,7 +92,7 @@ def table_row(text: str, first_cell: str, after: str) -> list[str]:
 
 
 def test_report_of_synthetic_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(results, "planner_returns", lambda env_ids: {})
+    monkeypatch.setattr(scores, "planner_returns", lambda env_ids: {})
     runs_dir = tmp_path / "runs"
     write_runs(runs_dir)
     path = write_report(runs_dir, reps=200)
@@ -143,8 +143,8 @@ def test_report_of_synthetic_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
 def test_planner_scores_replace_the_best_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(results, "planner_returns", lambda env_ids: {SWINGUP: 850.0})
-    monkeypatch.setattr(results, "planner_names", lambda env_ids: {SWINGUP: "iLQG planner"})
+    monkeypatch.setattr(scores, "planner_returns", lambda env_ids: {SWINGUP: 850.0})
+    monkeypatch.setattr(scores, "planner_names", lambda env_ids: {SWINGUP: "iLQG planner"})
     runs_dir = tmp_path / "runs"
     write_runs(runs_dir, unfinished=("td3", SWINGUP, 1))
     text = write_report(runs_dir, reps=100).read_text()
@@ -167,8 +167,8 @@ def test_seeds_are_scored_at_the_last_step_they_all_reached() -> None:
         ("sac", SWINGUP, 1, 2000, 600.0),
     ]
     evaluations = pd.DataFrame(rows, columns=["algo", "env", "seed", "step", "return"])
-    scores = results.final_scores(evaluations, lambda env_id, value: value / 1000)
-    got = {(r.algo, r.seed): (r.step, r.score) for r in scores.itertuples()}
+    final = scores.final_scores(evaluations, lambda env_id, value: value / 1000)
+    got = {(r.algo, r.seed): (r.step, r.score) for r in final.itertuples()}
     assert got == {
         ("td3", 0): (1000, 0.5),  # not its 2000-step evaluation
         ("td3", 1): (1000, 0.7),

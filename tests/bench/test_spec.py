@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import inspect
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -212,75 +211,3 @@ def test_folders_recorded_before_the_pre_tanh_default_resume_only_when_it_is_pin
     assert pinned.differences(old) == []
     (difference,) = default.differences(old)
     assert difference.startswith("hyperparams:") and "'actor_pre_tanh_l2': 0.01" in difference
-
-
-@pytest.fixture
-def fresh_env_settings() -> Iterator[None]:
-    """Env settings are cached per id; a test that patches an env's signature clears them
-    before and after, whatever it asserts."""
-    from ddpg_sb3.bench import spec as spec_module
-
-    spec_module._env_settings.cache_clear()
-    yield
-    spec_module._env_settings.cache_clear()
-
-
-def test_a_run_records_its_env_settings_and_a_changed_env_default_is_refused(
-    write_yaml: Callable[[str, Any], Path],
-    monkeypatch: pytest.MonkeyPatch,
-    fresh_env_settings: None,
-) -> None:
-    from ddpg_envs.mujoco.arm_reacher import ArmReacherEnv
-    from ddpg_sb3.bench import spec as spec_module
-
-    base = {"algorithms": {"td3": {}}, "envs": ["ddpg_envs/ArmReacher-v0"]}
-    (run,) = load_spec(write_yaml("arm.yml", base)).runs
-    recorded = run.record()
-    # The constructor's defaults, the registered kwargs and the time limit, as JSON reads them.
-    assert recorded["env_settings"]["goal_radius"] == 0.2
-    assert recorded["env_settings"]["max_episode_steps"] == 1000
-    assert run.differences(recorded) == []
-    # A folder written before the key existed resumes: nothing to compare it with.
-    assert run.differences({k: v for k, v in recorded.items() if k != "env_settings"}) == []
-
-    # The env's default changes under a recorded folder (as goal_radius did, 0.1 -> 0.2).
-    signature = inspect.signature(ArmReacherEnv)
-    changed = signature.replace(
-        parameters=[
-            p.replace(default=0.1) if p.name == "goal_radius" else p
-            for p in signature.parameters.values()
-        ]
-    )
-    monkeypatch.setattr(ArmReacherEnv, "__signature__", changed, raising=False)
-    spec_module._env_settings.cache_clear()
-    assert run.differences(recorded) == [
-        "env_settings differ (folder -> spec): goal_radius: 0.2 -> 0.1"
-    ]
-    # Pinning the recorded value in env_kwargs builds the same env: the folder resumes.
-    pinned = {**base, "algorithms": {"td3": {"overrides": {"env_kwargs": {"goal_radius": 0.2}}}}}
-    (run_pinned,) = load_spec(write_yaml("pinned.yml", pinned)).runs
-    assert run_pinned.differences(recorded) == []
-    # Another value does not.
-    other = {"env_kwargs": {"goal_radius": 0.3}}
-    (run_other,) = load_spec(
-        write_yaml("other.yml", {**base, "algorithms": {"td3": {"overrides": other}}})
-    ).runs
-    assert run_other.differences(recorded) == [
-        "env_settings differ (folder -> spec): goal_radius: 0.2 -> 0.3"
-    ]
-
-
-def test_env_settings_of_wrappers_and_of_envs_that_pass_kwargs_to_their_base(
-    fresh_env_settings: None,
-) -> None:
-    from ddpg_sb3.bench.spec import env_settings
-
-    settings = env_settings("ddpg_envs/FixedReacherPixels-v0")
-    assert settings["env_id"] == "ddpg_envs/FixedReacher-v0" and settings["repeat"] == 3
-    assert settings["env"]["random_target"] is False
-    # The pixel id's registered kwargs go on to the task it renders.
-    gripper = env_settings("ddpg_envs/GripperGoalPixels-v0")
-    assert gripper["show_goal"] is False and gripper["env"]["show_goal"] is False
-    # JengaPlaceEnv(reward_type, distance_threshold, **kwargs) passes the rest to JengaEnv.
-    place = env_settings("ddpg_envs/JengaPlace-v0")
-    assert {"reward_type", "distance_threshold", "joint_noise", "time_step"} <= set(place)

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ddpg_sb3.bench.results import Normalizer, final_scores
+from ddpg_sb3.bench.scores import Normalizer, final_scores
 from ddpg_sb3.bench.stability import algorithm_summary, run_stability
 
 ENV = "ddpg_envs/CartpoleSwingup-v0"

@@ -18,9 +18,9 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from ddpg_sb3.bench import baselines as baselines_module
-from ddpg_sb3.bench import execute_run, load_spec, results
+from ddpg_sb3.bench import execute_run, load_spec, scores
 from ddpg_sb3.bench.report import write_report
-from ddpg_sb3.bench.runner import evaluate, success_rate
+from ddpg_sb3.bench.run import evaluate, success_rate
 from ddpg_sb3.bench.store import CSV_COLUMNS, BaselineCache, RunStore
 
 LENGTH = 3  # steps per episode of the scripted env
@@ -119,7 +119,7 @@ def test_old_evaluation_files_load_with_nan_and_upgrade_when_a_run_resumes(
     rows = store.evaluations()
     assert [r["return"] for r in rows] == [0.0, 10.0, 20.0]
     assert all(math.isnan(r["success_rate"]) for r in rows)
-    evaluations, _ = results.load_runs(tmp_path / "runs")
+    evaluations, _ = scores.load_runs(tmp_path / "runs")
     assert list(evaluations.columns) == list(CSV_COLUMNS)
     assert evaluations["success_rate"].isna().all() and len(evaluations) == 3
 
@@ -153,7 +153,7 @@ def test_the_committed_results_load_without_success_data() -> None:
     folder = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "paper"
     if not folder.is_dir():
         pytest.skip("no committed results in this checkout")
-    evaluations, _ = results.load_runs(folder)
+    evaluations, _ = scores.load_runs(folder)
     assert len(evaluations) and evaluations["success_rate"].isna().all()
 
 
@@ -201,7 +201,7 @@ def write_success_runs(runs_dir: Path) -> None:
 
 
 def test_report_success_section(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(results, "planner_returns", lambda env_ids: {})
+    monkeypatch.setattr(scores, "planner_returns", lambda env_ids: {})
     # Only the folder's baselines (the package's stored ones, where it has them, would win).
     monkeypatch.setattr(baselines_module, "random_scores", lambda: {}, raising=False)
     runs_dir = tmp_path / "runs"

@@ -63,8 +63,9 @@ from stable_baselines3.common.save_util import load_from_pkl, save_to_pkl
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
 from ddpg_sb3.bench.episodes import EpisodeLog
+from ddpg_sb3.bench.provenance import command_line
 from ddpg_sb3.bench.spec import RunConfig
-from ddpg_sb3.bench.store import Checkpoint, RunStore, command_line
+from ddpg_sb3.bench.store import FINISHED, STRANDED, Checkpoint, RunStore
 from ddpg_sb3.zoo.algos import register
 from ddpg_sb3.zoo.manager import ZooExperimentManager
 
@@ -346,17 +347,17 @@ def train(run: RunConfig, store: RunStore, log: Callable[[str], None] = print) -
     checkpoint; returns what ``done.json`` records. Output goes to ``log`` and stdout."""
     register()
     th.set_num_threads(1)  # one CPU per run (two threads on two busy cores are much slower)
-    done = store.done()
-    if done is not None and done["steps"] >= run.budget:
-        return done
-    checkpoint = store.latest_checkpoint()
-    if checkpoint is not None and checkpoint.step >= run.budget:
+    status = store.status(run.budget)
+    if status.state == FINISHED and status.marked_done:
+        return store.done()  # type: ignore[return-value]
+    if status.state == FINISHED:
         # A finished run whose done.json a kill prevented (or a smaller budget now).
-        info = {"steps": checkpoint.step, "budget": run.budget, "resumed_from": checkpoint.step}
+        info = {"steps": status.step, "budget": run.budget, "resumed_from": status.step}
         store.mark_done(info)
         return info
-    if done is not None and checkpoint is None:
+    if status.state == STRANDED:
         raise RuntimeError(no_checkpoint_message(store, run))
+    checkpoint = status.checkpoint
     store.clear_done()
     dropped = store.keep_evaluations_until(checkpoint.step if checkpoint else -1)
     if dropped:

@@ -12,8 +12,7 @@ import pytest
 from bench_helpers import start_and_kill
 
 from ddpg_sb3.bench import load_spec, plan, run_sweep
-from ddpg_sb3.bench.engine import FINISHED, PENDING, RESUMABLE
-from ddpg_sb3.bench.store import BaselineCache, RunStore
+from ddpg_sb3.bench.store import FINISHED, PENDING, RESUMABLE, BaselineCache, RunStore
 
 ray = pytest.importorskip("ray")
 
@@ -106,7 +105,7 @@ def test_a_failing_run_is_reported_and_the_others_finish(
 def test_the_progress_line_counts_runs_that_are_still_setting_up(
     pendulum_spec: Callable[..., Path],
 ) -> None:
-    from ddpg_sb3.bench.engine import Progress
+    from ddpg_sb3.bench.sweep import Progress
 
     spec = load_spec(pendulum_spec(budget=1000, seeds=3))
     states = plan(spec)

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import torch
 
-from ddpg_sb3.bench.store import KERNEL_ENV_VARS, machine_info
+from ddpg_sb3.bench.provenance import KERNEL_ENV_VARS, machine_info
 
 
 def test_records_the_kernel_levels_of_torch_and_numpy():

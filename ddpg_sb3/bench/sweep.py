@@ -28,12 +28,18 @@ from ddpg_sb3.bench.baselines import (
     missing_baselines,
     write_random_baseline,
 )
-from ddpg_sb3.bench.runner import execute_run, no_checkpoint_message
+from ddpg_sb3.bench.provenance import command_line
+from ddpg_sb3.bench.run import execute_run, no_checkpoint_message
 from ddpg_sb3.bench.spec import RunConfig, Spec, SpecError
-from ddpg_sb3.bench.store import BaselineCache, RunStore, atomic_write_text, command_line
-from ddpg_sb3.zoo.validation import Problem
-
-PENDING, FINISHED, RESUMABLE = "pending", "finished", "resumable"
+from ddpg_sb3.bench.store import (
+    FINISHED,
+    RESUMABLE,
+    STRANDED,
+    BaselineCache,
+    RunStore,
+    atomic_write_text,
+)
+from ddpg_sb3.problems import Problem
 
 
 @dataclasses.dataclass
@@ -42,7 +48,7 @@ class RunState:
 
     run: RunConfig
     folder: Path
-    status: str  # PENDING, FINISHED or RESUMABLE
+    status: str  # PENDING, FINISHED or RESUMABLE (ddpg_sb3.bench.store)
     step: int = 0  # of the last checkpoint, or the final step when finished
 
 
@@ -97,11 +103,8 @@ def plan(spec: Spec) -> list[RunState]:
                     )
                 )
                 continue
-        done = store.done()
-        checkpoint = store.latest_checkpoint()
-        if done is not None and done["steps"] >= run.budget:
-            states.append(RunState(run, folder, FINISHED, done["steps"]))
-        elif done is not None and checkpoint is None:
+        status = store.status(run.budget)
+        if status.state == STRANDED:
             problems.append(
                 Problem(
                     str(spec.path),
@@ -110,10 +113,11 @@ def plan(spec: Spec) -> list[RunState]:
                     no_checkpoint_message(store, run),
                 )
             )
-        elif checkpoint is not None:
-            states.append(RunState(run, folder, RESUMABLE, checkpoint.step))
+        elif status.state == FINISHED and not status.marked_done:
+            # Trained to the budget, but a kill prevented done.json: the run writes it.
+            states.append(RunState(run, folder, RESUMABLE, status.step))
         else:
-            states.append(RunState(run, folder, PENDING))
+            states.append(RunState(run, folder, status.state, status.step))
     if problems:
         raise SpecError(problems)
     return states
