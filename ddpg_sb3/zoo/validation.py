@@ -17,31 +17,30 @@ read with the YAML conversions rl_zoo3 applies (``"lin_1e-3"`` schedules, lists 
 Values the constructors reject themselves with a clear message (``learning_rate`` for
 ``ddpg_paper``, a rate string not of the form ``lin_<x>``) are left to them.
 
-Every problem names the file, the entry and the key; :class:`ConfigError` lists all of them.
+Every problem names the file, the entry and the key (:class:`ddpg_sb3.problems.Problem`);
+:class:`ConfigError` lists all of them. The signatures are read by :mod:`ddpg_sb3.signatures`.
 """
 
 from __future__ import annotations
 
 import collections.abc
-import dataclasses
 import difflib
 import inspect
 import re
 import types
 import typing
-from collections.abc import Callable
-from collections.abc import Set as AbstractSet
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import rl_zoo3.exp_manager
 import yaml
-from gymnasium.envs.registration import load_env_creator
 from rl_zoo3.utils import ALGOS, get_class_by_name
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.buffers import ReplayBuffer
 
+from ddpg_sb3.problems import Problem, ProblemsError
+from ddpg_sb3.signatures import Parameters, env_parameters, parameters
 from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE, noise_mapping_errors
 from ddpg_sb3.zoo.config_files import TASK_RECIPE_FILES
 
@@ -88,76 +87,10 @@ BUFFER_POSITIONAL = {
 }
 
 
-@dataclasses.dataclass(frozen=True)
-class Problem:
-    """One problem of a config file: where (``entry`` and ``key`` of ``file``; ``"-"`` for the
-    whole file or the whole entry) and what (``message``)."""
-
-    file: str
-    entry: str
-    key: str
-    message: str
-
-    def __str__(self) -> str:
-        return f"{self.file}: entry {self.entry!r}: key {self.key!r}: {self.message}"
-
-
-class ConfigError(ValueError):
+class ConfigError(ProblemsError):
     """A zoo config file has problems; ``problems`` lists them all."""
 
-    def __init__(self, problems: list[Problem]) -> None:
-        self.problems = problems
-        lines = "\n".join(f"  {p}" for p in problems)
-        super().__init__(f"invalid zoo config ({len(problems)} problem(s)):\n{lines}")
-
-
-@dataclasses.dataclass(frozen=True)
-class Parameters:
-    """The keyword parameters of a callable: name -> annotation (``Any`` when unknown)."""
-
-    types: dict[str, Any]
-    open_ended: bool  # takes **kwargs whose names cannot be known
-
-    def unknown(self, key: str) -> bool:
-        return not self.open_ended and key not in self.types
-
-
-def _annotation(func: Callable[..., Any], param: inspect.Parameter) -> Any:
-    """The annotation of one parameter, evaluated alone: ``typing.get_type_hints`` fails on a
-    whole signature when one annotation has an unresolvable forward reference (SB3's ``GymEnv``
-    refers to ``"VecEnv"``). ``Any`` when it cannot be evaluated."""
-    annotation = param.annotation
-    if annotation is param.empty:
-        return Any
-    if isinstance(annotation, str):  # modules with ``from __future__ import annotations``
-        try:
-            return eval(annotation, getattr(func, "__globals__", {}))
-        except Exception:
-            return Any
-    return annotation
-
-
-def parameters(func: Callable[..., Any], skip: AbstractSet[str] = frozenset()) -> Parameters:
-    """Keyword parameters of ``func`` (a class means its ``__init__``, following ``**kwargs``
-    into the base classes, as ``super().__init__(**kwargs)`` does)."""
-    found: dict[str, Any] = {}
-    targets = (
-        [c.__init__ for c in func.__mro__ if "__init__" in vars(c)]
-        if isinstance(func, type)
-        else [func]
-    )
-    for target in targets:
-        open_ended = False
-        for name, param in inspect.signature(target).parameters.items():
-            if param.kind is param.VAR_KEYWORD:
-                open_ended = True
-            elif param.kind is not param.VAR_POSITIONAL and name not in skip:
-                found.setdefault(name, _annotation(target, param))
-        if not open_ended:
-            return Parameters(found, open_ended=False)
-        if target is object.__init__:
-            break
-    return Parameters(found, open_ended=True)
+    what = "zoo config"
 
 
 def type_name(tp: Any) -> str:
@@ -376,28 +309,6 @@ class _EntryChecker:
             )
 
 
-def env_parameters(env_id: str) -> Parameters | None:
-    """Keyword parameters of the entry point of ``env_id``; for a wrapper entry point with
-    ``**kwargs`` and an ``env_id`` argument (the pixel ids), those of the wrapped id too.
-    None when the entry point is not importable here."""
-    spec = gym.spec(env_id)
-    try:
-        creator = (
-            load_env_creator(spec.entry_point)
-            if isinstance(spec.entry_point, str)
-            else spec.entry_point
-        )
-    except (ImportError, AttributeError, ModuleNotFoundError):
-        return None
-    accepted = parameters(creator, skip={"self"})
-    inner = spec.kwargs.get("env_id")
-    if accepted.open_ended and isinstance(inner, str) and inner in gym.registry:
-        inner_accepted = env_parameters(inner)
-        if inner_accepted is not None:
-            return Parameters({**inner_accepted.types, **accepted.types}, inner_accepted.open_ended)
-    return accepted
-
-
 def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Problem]:
     """Problems of one entry of ``file`` for ``algo`` (a key of rl_zoo3's ``ALGOS``)."""
     if entry not in gym.registry and entry not in SPECIAL_ENTRIES:
@@ -446,6 +357,7 @@ def algo_of(path: str | Path) -> str:
 
 __all__ = [
     "ConfigError",
+    "Parameters",
     "Problem",
     "accepts",
     "algo_of",
