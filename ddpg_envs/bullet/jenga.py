@@ -67,6 +67,8 @@ DEFAULT_CAMERA: dict[str, Any] = {
     "fov": 60.0,
 }
 CAMERA_NEAR, CAMERA_FAR = 0.05, 5.0
+# Smaller than the MuJoCo envs' 480: PyBullet's CPU camera (TinyRenderer) takes about 20 ms a
+# frame at 64x64 and about 600 ms at 480x480 (measured on a 2-core x86_64 machine).
 DEFAULT_RENDER_SIZE = 64
 
 

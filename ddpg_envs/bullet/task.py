@@ -19,6 +19,7 @@ from gymnasium import spaces
 
 from ddpg_envs.bullet.robot import Panda
 from ddpg_envs.bullet.scene import TARGETS, JengaScene
+from ddpg_envs.core.spaces import observation_box
 
 # An observation vector longer than this (Euclidean norm over m, m/s, rad/s) means the solver blew
 # up; such a state ends the episode and is never returned, so it also bounds every entry of the
@@ -67,7 +68,7 @@ def state_error(obs: Any) -> str | None:
 
 
 def _box(size: int) -> spaces.Box:
-    return spaces.Box(-BLOWUP_LIMIT, BLOWUP_LIMIT, (size,), np.float64)
+    return observation_box(size, BLOWUP_LIMIT)
 
 
 class TouchTask:

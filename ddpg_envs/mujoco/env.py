@@ -24,6 +24,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ddpg_envs.core import ActionChecker
+from ddpg_envs.core.spaces import observation_box as spaces_box
 from ddpg_envs.mujoco import mujoco
 from ddpg_envs.mujoco.physics import Physics
 from ddpg_envs.mujoco.rendering import HumanViewer, OffscreenRenderer
@@ -39,12 +40,10 @@ RENDER_MODES = (
 
 
 def observation_box(size: int) -> spaces.Box:
-    """The float64 box of ``size`` observation entries that every MuJoCo env uses.
-
-    MuJoCo flags any state beyond ``mjMAXVAL`` as a divergence, which ends the episode, so these
-    finite bounds hold for every observation an agent sees.
-    """
-    return spaces.Box(-mujoco.mjMAXVAL, mujoco.mjMAXVAL, shape=(size,), dtype=np.float64)
+    """The observation box of ``size`` entries of every MuJoCo env: within ``mjMAXVAL``, past
+    which MuJoCo flags a divergence and the episode ends
+    (:func:`ddpg_envs.core.spaces.observation_box`)."""
+    return spaces_box(size, mujoco.mjMAXVAL)
 
 
 class RenderOptions(TypedDict, total=False):
