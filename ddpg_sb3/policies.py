@@ -370,33 +370,30 @@ class PaperPolicy(TD3Policy):
             self.observation_space, batch_norm=self.batch_norm, **self.features_extractor_kwargs
         )
 
-    def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> PaperActor:
+    def _network_kwargs(self, features_extractor: BaseFeaturesExtractor | None) -> dict[str, Any]:
+        """What the actor and the critic are both built with (their own extractor each)."""
         extractor = features_extractor or self.make_features_extractor()
-        return PaperActor(
-            self.observation_space,
-            self.action_space,
-            net_arch=self.actor_arch,
-            features_extractor=extractor,
-            features_dim=extractor.features_dim,
-            activation_fn=self.activation_fn,
-            batch_norm=self.batch_norm,
-            final_layer_init=self.final_layer_init,
-            normalize_images=self.normalize_images,
-        ).to(self.device)
+        return {
+            "observation_space": self.observation_space,
+            "action_space": self.action_space,
+            "features_extractor": extractor,
+            "features_dim": extractor.features_dim,
+            "activation_fn": self.activation_fn,
+            "batch_norm": self.batch_norm,
+            "final_layer_init": self.final_layer_init,
+            "normalize_images": self.normalize_images,
+        }
+
+    def make_actor(self, features_extractor: BaseFeaturesExtractor | None = None) -> PaperActor:
+        return PaperActor(net_arch=self.actor_arch, **self._network_kwargs(features_extractor)).to(
+            self.device
+        )
 
     def make_critic(self, features_extractor: BaseFeaturesExtractor | None = None) -> PaperCritic:
-        extractor = features_extractor or self.make_features_extractor()
         return PaperCritic(
-            self.observation_space,
-            self.action_space,
             net_arch=self.critic_arch,
-            features_extractor=extractor,
-            features_dim=extractor.features_dim,
             action_layer=self.critic_action_layer,
-            activation_fn=self.activation_fn,
-            batch_norm=self.batch_norm,
-            final_layer_init=self.final_layer_init,
-            normalize_images=self.normalize_images,
+            **self._network_kwargs(features_extractor),
         ).to(self.device)
 
     def _optimizer_kwargs(self) -> dict[str, Any]:

@@ -34,7 +34,7 @@ import os
 import shutil
 import socket
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -151,6 +151,26 @@ def keep_csv_rows_until(
         writer.writerow({key: row[key] for key in columns})
     atomic_write_text(path, buffer.getvalue())
     return [r for r in rows if r["step"] > step]
+
+
+@contextlib.contextmanager
+def exclusive_lock(lock_file: Path, busy: Callable[[str], str], holder: str = "") -> Iterator[None]:
+    """Holds an exclusive lock on ``lock_file`` (``flock``: the system releases it when the
+    process dies) with this process and ``holder`` written into it; raises ``RuntimeError``
+    with ``busy(<what the holding process wrote>)`` at once when another process holds it."""
+    lock_file.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_file, "a+") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.seek(0)
+            raise RuntimeError(busy(lock.read().strip())) from None
+        lock.truncate(0)
+        lock.write(
+            f"pid {os.getpid()} on {socket.gethostname()}{': ' + holder if holder else ''}\n"
+        )
+        lock.flush()
+        yield
 
 
 @dataclass(frozen=True)
@@ -412,18 +432,10 @@ class RunStore:
         """Holds an exclusive lock on the run folder while a process trains in it, so that a
         second process (say, a worker a killed driver left behind) fails instead of writing
         the same files."""
-        self.folder.mkdir(parents=True, exist_ok=True)
-        with open(self.folder / ".run.lock", "a+") as lock:
-            try:
-                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                lock.seek(0)
-                raise RuntimeError(
-                    f"{self.folder} is being trained by another process ({lock.read().strip()})"
-                ) from None
-            lock.truncate(0)
-            lock.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
-            lock.flush()
+        with exclusive_lock(
+            self.folder / ".run.lock",
+            lambda holder: f"{self.folder} is being trained by another process ({holder})",
+        ):
             yield
 
     @contextlib.contextmanager

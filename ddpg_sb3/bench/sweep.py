@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import fcntl
 import os
 import sys
 import time
@@ -38,6 +37,7 @@ from ddpg_sb3.bench.store import (
     BaselineCache,
     RunStore,
     atomic_write_text,
+    exclusive_lock,
 )
 from ddpg_sb3.problems import Problem
 
@@ -126,19 +126,14 @@ def plan(spec: Spec) -> list[RunState]:
 @contextlib.contextmanager
 def locked(runs_dir: Path) -> Iterator[None]:
     """Holds an exclusive lock on ``runs_dir`` (fails at once if another sweep holds it)."""
-    runs_dir.mkdir(parents=True, exist_ok=True)
-    with open(runs_dir / ".sweep.lock", "a+") as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            lock.seek(0)
-            raise RuntimeError(
-                f"another sweep is writing {runs_dir} ({lock.read().strip()}); wait for it or "
-                "stop it (its runs resume where they stopped)"
-            ) from None
-        lock.truncate(0)
-        lock.write(f"pid {os.getpid()} on {os.uname().nodename}: {command_line()}\n")
-        lock.flush()
+    with exclusive_lock(
+        runs_dir / ".sweep.lock",
+        lambda holder: (
+            f"another sweep is writing {runs_dir} ({holder}); wait for it or stop it "
+            "(its runs resume where they stopped)"
+        ),
+        holder=command_line(),
+    ):
         yield
 
 

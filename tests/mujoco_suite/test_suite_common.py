@@ -1,14 +1,12 @@
-"""Behaviour shared by every id of the MuJoCo task suite: checker, seeding, bad input, faults,
-copies."""
+"""Behaviour shared by every id of the MuJoCo task suite beyond what every registered id shares
+(tests/test_every_env.py): clipping, faults, copies, the shaping tolerances."""
 
 import copy
 import math
-import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import ddpg_envs
 from ddpg_envs.core import tolerance
@@ -31,57 +29,10 @@ def test_the_suite_registers_its_ids():
         assert env_id in gym.registry
 
 
-@pytest.mark.parametrize("env_id", SUITE_IDS)
-def test_check_env_passes_without_warnings(env_id):
-    env = gym.make(env_id)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env.unwrapped)
-    assert [str(w.message) for w in caught] == []
-    env.close()
-
-
 def flat(obs) -> np.ndarray:
     if isinstance(obs, dict):
         return np.concatenate([np.ravel(obs[k]) for k in sorted(obs)])
     return np.ravel(obs)
-
-
-def rollout(env: gym.Env, seed: int, steps: int = 40) -> np.ndarray:
-    obs, _ = env.reset(seed=seed)
-    env.action_space.seed(seed)
-    parts = [flat(obs)]
-    for _ in range(steps):
-        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
-        parts += [flat(obs), [reward]]
-        if terminated or truncated:
-            break
-    return np.concatenate(parts)
-
-
-@pytest.mark.parametrize("env_id", SUITE_IDS)
-def test_same_seed_same_trajectory_other_seed_other_start(env_id):
-    env = gym.make(env_id)
-    np.testing.assert_array_equal(rollout(env, 3), rollout(env, 3))
-    assert not np.array_equal(rollout(env, 3, 0), rollout(env, 4, 0))
-    env.close()
-
-
-@pytest.mark.parametrize("env_id", SUITE_IDS)
-def test_bad_actions_raise_value_error_naming_the_env(env_id):
-    env = gym.make(env_id)
-    env.reset(seed=0)
-    name = type(env.unwrapped).__name__
-    shape = env.action_space.shape
-    for bad_value in (np.nan, np.inf, -np.inf):
-        bad = np.zeros(shape, dtype=np.float32)
-        bad[-1] = bad_value
-        with pytest.raises(ValueError, match=rf"{name}.*NaN or infinite"):
-            env.step(bad)
-    with pytest.raises(ValueError, match=rf"{name}.*expected shape"):
-        env.step(np.zeros(shape[0] + 1, dtype=np.float32))
-    env.step(np.zeros(shape, dtype=np.float32))  # still usable
-    env.close()
 
 
 @pytest.mark.parametrize("env_id", SUITE_IDS)
