@@ -556,7 +556,12 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
             lines += [
                 f"**{_short(str(env_id))}** is solved at the first episode count at which the "
                 f"{rule.window}-episode moving average of the scores (each averaged over the "
-                f"envs first) reaches {rule.score:g} ({rule.source}).",
+                f"envs first) reaches {rule.score:g} ({rule.source}). *solved at episode* is "
+                f"that count, the end of the first {rule.window}-episode window that averages "
+                f"{rule.score:g}; *episodes before the window* is the count the benchmark's "
+                f"sources report (solved at episode minus {rule.window}); *wall time to solved* "
+                "is the run's training time until then (evaluations and checkpoints included; "
+                "the machine and its load are in the run's `run.json` and `attempts.jsonl`).",
                 "",
             ]
     body = []
@@ -564,10 +569,16 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
     for (env_id, algo, seed), rows in episodes.groupby(["env", "algo", "seed"]):
         scores = rows.sort_values("episode")["score"].to_numpy(dtype=float)
         summary = episode_scores.summary(scores, str(env_id))
+        solved_at = summary["solved_at"]
+        before, wall = "", ""
         if summary["rule"] is None:
             solved = ""
-        elif summary["solved_at"] is not None:
-            solved = f"**{summary['solved_at']}**"
+        elif solved_at is not None:
+            solved = f"**{solved_at}**"
+            before = str(solved_at - summary["window"])
+            at = rows[rows["episode"] == solved_at]
+            if "wall_time_s" in rows and len(at):
+                wall = f"{float(at['wall_time_s'].iloc[0]) / 60:.0f} min"
         else:
             still = "" if finished.get((algo, env_id, seed), False) else " (still running)"
             solved = f"not solved within {summary['episodes']} episodes{still}"
@@ -583,6 +594,8 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
                 _num(summary["last_average"], 2),
                 _num(summary["best_average"], 2),
                 solved,
+                before,
+                wall,
             ]
         )
     header = [
@@ -595,7 +608,9 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
         "window",
         "last average",
         "best average",
-        "episodes until solved",
+        "solved at episode",
+        "episodes before the window",
+        "wall time to solved",
     ]
     lines += [*_table(header, body), ""]
     for env_id, path in sorted(plots.items()):

@@ -208,10 +208,13 @@ def test_report_marks_the_episodes_until_solved(
         for line in section.splitlines()
         if line.startswith("| ArmReacher-v0 |")
     }
-    # env, algorithm, seed, episodes, envs, last score, window, last avg, best avg, solved
-    assert rows["0"][3:] == ["150", "20", "75.00", "100", "50.25", "50.25", "**110**"]
+    # env, algorithm, seed, episodes, envs, last score, window, last avg, best avg, solved at,
+    # episodes before the window (the sources' count), wall time until solved (4 s an episode)
+    assert rows["0"][3:] == [
+        "150", "20", "75.00", "100", "50.25", "50.25", "**110**", "10", "7 min"
+    ]  # fmt: skip
     assert rows["1"][3:7] == ["120", "20", "10.00", "100"]
-    assert rows["1"][9] == "not solved within 120 episodes (still running)"
+    assert rows["1"][9:] == ["not solved within 120 episodes (still running)", "", ""]
     out = path.parent
     assert (out / "curves" / "episodes-ddpg_envs-ArmReacher-v0.png").stat().st_size > 0
     with open(out / "episodes.csv") as f:
