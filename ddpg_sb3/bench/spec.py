@@ -43,9 +43,10 @@ go in another spec with another ``runs_dir``.
 (``episodes.csv``: the score averaged over its vectorized envs, :mod:`ddpg_sb3.bench.episodes`),
 and the report adds the episodes until solved for the envs that define "solved".
 
-Every problem is reported at once, each naming the file, the entry and the key; the config
-entries and the merged overrides are checked with :mod:`ddpg_sb3.zoo.validation`, the checks
-``python -m ddpg_sb3.zoo train`` runs.
+The keys, what each must be and their defaults are the fields of :class:`SpecFile` (and of
+the sections it holds). Every problem is reported at once, each naming the file, the entry and
+the key; the config entries and the merged overrides are checked with
+:mod:`ddpg_sb3.zoo.validation`, the checks ``python -m ddpg_sb3.zoo train`` runs.
 """
 
 from __future__ import annotations
@@ -53,9 +54,11 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
-from collections.abc import Mapping
+import types
+import typing
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import gymnasium as gym
 import yaml
@@ -66,28 +69,10 @@ from ddpg_sb3.multiseed import EVAL_SEED_OFFSET
 from ddpg_sb3.problems import Problem, ProblemsError
 from ddpg_sb3.zoo.algos import ALGO_NAME, register
 from ddpg_sb3.zoo.config_files import CONFIG_DIR
-from ddpg_sb3.zoo.validation import check_entry
+from ddpg_sb3.zoo.validation import accepts, check_entry, type_name
 
 DEFAULT_RUNS_ROOT = Path("runs")
-DEFAULT_EVAL = {"every": 10_000, "episodes": 5}
 DEFAULT_BASELINE_EPISODES = 100
-
-TOP_KEYS = {
-    "name",
-    "runs_dir",
-    "algorithms",
-    "envs",
-    "seeds",
-    "budget",
-    "eval",
-    "baselines",
-    "device",
-    "max_retries",
-    "episode_log",
-}
-ALGO_KEYS = {"algo", "config", "overrides", "env_overrides"}
-EVAL_KEYS = set(DEFAULT_EVAL)
-BASELINE_KEYS = {"episodes"}
 
 
 def _suites() -> dict[str, list[str]]:
@@ -236,13 +221,130 @@ def deep_merge(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, 
     return merged
 
 
+# The spec's shape: what each key must be, read by _Checker.read. A value that fits none of a
+# key's types is a problem; null reads as the default where None is one of them, and a null
+# section as one with every default.
+
+
+@dataclasses.dataclass(frozen=True)
+class Expect:
+    """An annotation's marker: what a value must be, in words, and a test beyond its type."""
+
+    text: str
+    holds: Callable[[Any], bool] = lambda value: True
+
+
+def _seeds_hold(value: int | list[int]) -> bool:
+    return value > 0 if isinstance(value, int) else bool(value) and min(value) >= 0
+
+
+PositiveInt = Annotated[int, Expect("a positive integer", lambda v: v > 0)]
+NonNegativeInt = Annotated[int, Expect("an integer >= 0", lambda v: v >= 0)]
+Name = Annotated[str, Expect("a non-empty string without '/'", lambda v: v != "" and "/" not in v)]
+PathStr = Annotated[str, Expect("a path")]
+
+
+@dataclasses.dataclass(frozen=True)
+class EvalSection:
+    """``eval``: every how many steps a run is evaluated, with how many episodes."""
+
+    every: PositiveInt = 10_000
+    episodes: PositiveInt = 5
+
+
+@dataclasses.dataclass(frozen=True)
+class BaselinesSection:
+    """``baselines``: the random-policy episodes of an env the package's table lacks."""
+
+    episodes: PositiveInt = DEFAULT_BASELINE_EPISODES
+
+
+@dataclasses.dataclass(frozen=True)
+class AlgorithmSection:
+    """An entry of ``algorithms``."""
+
+    algo: str | None = None  # default: the entry's name
+    config: PathStr | None = None  # default: the package's <algo>.yml
+    overrides: dict[str, Any] | None = None
+    env_overrides: dict[str, dict[str, Any]] | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class SpecFile:
+    """The keys of a spec file (the format: the module's docstring)."""
+
+    algorithms: Annotated[
+        dict[Name, AlgorithmSection], Expect("a non-empty mapping (or list) of names", bool)
+    ]
+    envs: Annotated[str | list, Expect("a non-empty list of env ids or suites", bool)]
+    name: Name | None = None  # default: the file's stem
+    runs_dir: PathStr | None = None  # default: runs/<name>
+    seeds: Annotated[
+        int | list[int],
+        Expect("a count (2 means 0, 1) or a non-empty list of seeds >= 0", _seeds_hold),
+    ] = 1
+    budget: Annotated[  # default: the config entry's n_timesteps
+        PositiveInt | dict[str, PositiveInt] | None,
+        Expect("a positive integer or a mapping of env ids (or default) to positive integers"),
+    ] = None
+    eval: EvalSection = EvalSection()
+    baselines: BaselinesSection = BaselinesSection()
+    device: Annotated[str, Expect("a string like 'cpu' or 'cuda'")] = "cpu"
+    max_retries: NonNegativeInt = 2
+    episode_log: bool = False
+
+
+_BAD = object()  # what _Checker.read returns for a value that does not fit (with a problem)
+_WORDS = {bool: "true or false", int: "an integer", str: "a string", dict: "a mapping"}
+
+
+def _unwrap(tp: Any) -> tuple[Any, list[Expect], tuple[Any, ...]]:
+    """``tp`` without ``Annotated``, its markers, and its arms (several for a union)."""
+    base, marks = tp, []
+    if typing.get_origin(tp) is Annotated:
+        base, marks = tp.__origin__, [m for m in tp.__metadata__ if isinstance(m, Expect)]
+    union = typing.get_origin(base) in (typing.Union, types.UnionType)
+    return base, marks, typing.get_args(base) if union else (base,)
+
+
+def _expected(tp: Any) -> str:
+    """What a value of the annotation ``tp`` must be, in words."""
+    base, marks, arms = _unwrap(tp)
+    if marks:
+        return marks[0].text
+    if dataclasses.is_dataclass(base):
+        return f"a mapping with keys {sorted(f.name for f in dataclasses.fields(base))}"
+    if len(arms) > 1:
+        return " or ".join(_expected(arm) for arm in arms if arm is not type(None))
+    return _WORDS.get(typing.get_origin(base) or base, type_name(base))
+
+
+def _matches(arm: Any, value: Any) -> bool:
+    """Whether ``value`` has the form of one arm of an annotation: a mapping (or null) for a
+    section, a mapping for a dict (the members of both are read one by one), else the type
+    and the markers."""
+    base, marks, _ = _unwrap(arm)
+    if dataclasses.is_dataclass(base):
+        return value is None or isinstance(value, Mapping)
+    if typing.get_origin(base) is dict:
+        return isinstance(value, Mapping)
+    return accepts(base, value) and all(mark.holds(value) for mark in marks)
+
+
+def _own_entry(tp: Any, top: bool) -> bool:
+    """Whether a value of the annotation ``tp`` is an entry of its own: a section, and at the
+    top level a mapping or a list (entry 'eval', not key 'eval' of entry '-')."""
+    kinds = {typing.get_origin(b) or b for b in (_unwrap(arm)[0] for arm in _unwrap(tp)[2])}
+    return any(map(dataclasses.is_dataclass, kinds)) or (top and bool(kinds & {dict, list}))
+
+
+def _join(entry: str, key: str) -> str:
+    return key if entry in ("", "-") else f"{entry}.{key}" if key else entry
+
+
 def _hint(word: str, known: list[str]) -> str:
     close = difflib.get_close_matches(word, known, n=1)
     return f"; did you mean {close[0]!r}?" if close else ""
-
-
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
 
 
 class _Checker:
@@ -256,31 +358,62 @@ class _Checker:
         self._checked_entries: set[tuple[str, Path, str]] = set()
 
     def problem(self, entry: str, key: str, message: str) -> None:
-        self.problems.append(Problem(self.file, entry, key, message))
+        self.problems.append(Problem(self.file, entry, key or "-", message))
 
-    def unknown_keys(self, entry: str, data: Mapping[str, Any], known: set[str]) -> None:
-        for key in data:
+    # The shape: one reader for every annotation of the dataclasses above ---------------------
+
+    def read(self, tp: Any, value: Any, entry: str, key: str) -> Any:
+        """``value`` of the key ``key`` of ``entry`` read as the annotation ``tp``: sections as
+        their dataclasses, mappings member by member; ``_BAD`` when it does not fit."""
+        if _own_entry(tp, top=entry == "-"):
+            entry, key = _join(entry, key), ""
+        _, marks, arms = _unwrap(tp)
+        arm = next((arm for arm in arms if _matches(arm, value)), None)
+        if arm is None or not all(mark.holds(value) for mark in marks):
+            self.problem(entry, key, f"must be {_expected(tp)}, got {value!r}")
+            return _BAD
+        arm = _unwrap(arm)[0]
+        if dataclasses.is_dataclass(arm):
+            return self.section(arm, value or {}, entry)
+        if typing.get_origin(arm) is not dict:
+            return value
+        key_type, item_type = typing.get_args(arm)
+        members = {}
+        for name, item in value.items():
+            where = _join(key, str(name))
+            if not _matches(key_type, name):
+                self.problem(entry, where, f"a name must be {_expected(key_type)}")
+            elif (member := self.read(item_type, item, entry, where)) is not _BAD:
+                members[name] = member
+        return members
+
+    def section(self, cls: type, value: Mapping[Any, Any], entry: str) -> Any:
+        """The dataclass ``cls`` read from ``value``; ``_BAD`` when a required key is missing
+        or does not fit (keys that do not fit otherwise keep their defaults)."""
+        fields = dataclasses.fields(cls)
+        known = [field.name for field in fields]
+        for key in value:
             if key not in known:
-                self.problem(
-                    entry, str(key), f"unknown key; known: {sorted(known)}{_hint(str(key), known)}"
-                )
+                hint = _hint(str(key), known)
+                self.problem(entry, str(key), f"unknown key; known: {sorted(known)}{hint}")
+        hints = typing.get_type_hints(cls, include_extras=True)
+        read = {}
+        for field in fields:
+            if field.name in value:
+                member = self.read(hints[field.name], value[field.name], entry, field.name)
+                if member is not _BAD:
+                    read[field.name] = member
+            elif field.default is dataclasses.MISSING:
+                self.problem(entry, field.name, "missing")
+        if any(f.name not in read and f.default is dataclasses.MISSING for f in fields):
+            return _BAD
+        return cls(**read)
 
-    def positive_int(self, entry: str, key: str, value: Any) -> int | None:
-        if not _is_int(value) or value <= 0:
-            self.problem(entry, key, f"must be a positive integer, got {value!r}")
-            return None
-        return value
+    # What the shape cannot say ----------------------------------------------------------------
 
-    # Sections -----------------------------------------------------------------------------
-
-    def envs(self, value: Any) -> list[str]:
-        if isinstance(value, str):
-            value = [value]
-        if not isinstance(value, list) or not value:
-            self.problem("envs", "-", f"must be a non-empty list of env ids or suites: {value!r}")
-            return []
+    def envs(self, value: str | list[Any]) -> list[str]:
         ids: list[str] = []
-        for item in value:
+        for item in [value] if isinstance(value, str) else value:
             if not isinstance(item, str):
                 self.problem("envs", str(item), f"must be an env id or a suite, got {item!r}")
             elif item in SUITES:
@@ -288,61 +421,20 @@ class _Checker:
             elif item in gym.registry:
                 ids.append(item)
             else:
-                known = [*SUITES, *gym.registry]
+                hint = _hint(item, [*SUITES, *gym.registry])
                 self.problem(
-                    "envs",
-                    item,
-                    f"not a registered env id nor a suite {sorted(SUITES)}{_hint(item, known)}",
+                    "envs", item, f"not a registered env id nor a suite {sorted(SUITES)}{hint}"
                 )
         return list(dict.fromkeys(ids))  # in order, without repeats
 
-    def seeds(self, value: Any) -> list[int]:
-        if _is_int(value) and value > 0:
-            return list(range(value))
-        if isinstance(value, list) and value and all(_is_int(s) and s >= 0 for s in value):
-            if len(set(value)) != len(value):
-                self.problem("seeds", "-", f"repeated seeds in {value}")
-            return list(dict.fromkeys(value))
-        self.problem(
-            "seeds", "-", f"must be a count (2 means 0, 1) or a list of seeds >= 0: {value!r}"
-        )
-        return []
-
-    def budget(self, value: Any, env_ids: list[str]) -> dict[str, int | None]:
+    def budget(self, value: int | dict[str, int] | None, env_ids: list[str]) -> dict[str, Any]:
         """Env id -> budget (None: the config entry's n_timesteps)."""
-        if value is None:
-            return dict.fromkeys(env_ids)
-        if not isinstance(value, Mapping):
-            steps = self.positive_int("budget", "-", value)
-            return dict.fromkeys(env_ids, steps)
-        default = value.get("default")
-        if default is not None:
-            default = self.positive_int("budget", "default", default)
-        budgets = dict.fromkeys(env_ids, default)
-        for key, steps in value.items():
-            if key == "default":
-                continue
-            if key not in env_ids:
-                self.problem(
-                    "budget", str(key), f"not one of the spec's envs{_hint(str(key), env_ids)}"
-                )
-            else:
-                budgets[key] = self.positive_int("budget", str(key), steps)
-        return budgets
-
-    def section(self, name: str, value: Any, defaults: Mapping[str, int]) -> dict[str, int]:
-        """A mapping of positive integers (``eval``, ``baselines``) with defaults."""
-        if value is None:
-            return dict(defaults)
-        if not isinstance(value, Mapping):
-            self.problem(name, "-", f"must be a mapping with keys {sorted(defaults)}")
-            return dict(defaults)
-        self.unknown_keys(name, value, set(defaults))
-        result = dict(defaults)
-        for key in defaults:
-            if key in value:
-                result[key] = self.positive_int(name, key, value[key]) or defaults[key]
-        return result
+        if not isinstance(value, dict):
+            return dict.fromkeys(env_ids, value)
+        for key in value:
+            if key != "default" and key not in env_ids:
+                self.problem("budget", key, f"not one of the spec's envs{_hint(key, env_ids)}")
+        return {env_id: value.get(env_id, value.get("default")) for env_id in env_ids}
 
     def config(self, path: Path) -> dict[str, Any] | None:
         """The entries of a zoo config file (None, with a problem, when unreadable)."""
@@ -359,49 +451,31 @@ class _Checker:
         return self._config_cache[path]
 
     def algorithm(
-        self, name: str, value: Any, env_ids: list[str]
+        self, name: str, section: AlgorithmSection, env_ids: list[str]
     ) -> tuple[str, Path, dict[str, dict[str, Any]]] | None:
         """(rl_zoo3 algo, config path, env id -> merged entry) of one algorithm of the spec."""
         entry = f"algorithms.{name}"
-        if value is None:
-            value = {}
-        if not isinstance(value, Mapping):
-            self.problem(entry, "-", f"must be a mapping with keys {sorted(ALGO_KEYS)}")
-            return None
-        self.unknown_keys(entry, value, ALGO_KEYS)
-        algo = value.get("algo", name)
-        if not isinstance(algo, str) or algo not in ALGOS:
-            key = "algo" if "algo" in value else "-"
+        algo = name if section.algo is None else section.algo
+        if algo not in ALGOS:
             self.problem(
                 entry,
-                key,
-                f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}"
-                + _hint(str(algo), list(ALGOS)),
+                "-" if section.algo is None else "algo",
+                f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}{_hint(algo, list(ALGOS))}",
             )
             return None
-        config_value = value.get("config", str(CONFIG_DIR / f"{algo}.yml"))
-        if not isinstance(config_value, str):
-            self.problem(entry, "config", f"must be a path, got {config_value!r}")
-            return None
-        config_path = Path(config_value).expanduser()
+        default_config = str(CONFIG_DIR / f"{algo}.yml")
+        config_path = Path(section.config if section.config is not None else default_config)
+        config_path = config_path.expanduser()
         config = self.config(config_path)
-        overrides = value.get("overrides") or {}
-        if not isinstance(overrides, Mapping):
-            self.problem(entry, "overrides", f"must be a mapping, got {overrides!r}")
-            overrides = {}
-        env_overrides = value.get("env_overrides") or {}
-        if not isinstance(env_overrides, Mapping):
-            self.problem(entry, "env_overrides", f"must be a mapping, got {env_overrides!r}")
-            env_overrides = {}
-        for env_id, item in env_overrides.items():
+        overrides = section.overrides or {}
+        env_overrides = section.env_overrides or {}
+        for env_id in env_overrides:
             if env_id not in env_ids:
                 self.problem(
                     entry,
                     f"env_overrides.{env_id}",
-                    f"not one of the spec's envs{_hint(str(env_id), env_ids)}",
+                    f"not one of the spec's envs{_hint(env_id, env_ids)}",
                 )
-            elif not isinstance(item, Mapping):
-                self.problem(entry, f"env_overrides.{env_id}", f"must be a mapping: {item!r}")
         if config is None:
             return None
         merged_entries: dict[str, dict[str, Any]] = {}
@@ -420,41 +494,22 @@ class _Checker:
                 self.problems += check_entry(str(config_path), env_id, base, algo)
             if not isinstance(base, Mapping):
                 continue
-            extra = env_overrides.get(env_id)
-            extra = extra if isinstance(extra, Mapping) else {}
+            extra = env_overrides.get(env_id, {})
             merged = deep_merge(deep_merge(base, overrides), extra)
-            self.overrides_problems(entry, env_id, algo, merged, base, overrides, extra)
+            if overrides or extra:  # the merged entry's problems that the spec's keys cause
+                known = {(p.key, p.message) for p in check_entry("", env_id, base, algo)}
+                for problem in check_entry("", env_id, merged, algo):
+                    if (problem.key, problem.message) not in known:
+                        root = problem.key.split(".", 1)[0]
+                        where = f"env_overrides.{env_id}" if root in extra else "overrides"
+                        self.problem(
+                            entry, f"{where}.{problem.key}", f"{problem.message} (for {env_id})"
+                        )
             merged_entries[env_id] = merged
         return algo, config_path, merged_entries
 
-    def overrides_problems(
-        self,
-        entry: str,
-        env_id: str,
-        algo: str,
-        merged: dict[str, Any],
-        base: Mapping[str, Any],
-        overrides: Mapping[str, Any],
-        extra: Mapping[str, Any],
-    ) -> None:
-        """Problems of the merged entry caused by the spec's keys (those of the config entry
-        itself were reported against the config file)."""
-        if not overrides and not extra:
-            return
-        base_problems = {(p.key, p.message) for p in check_entry("", env_id, base, algo)}
-        for problem in check_entry("", env_id, merged, algo):
-            if (problem.key, problem.message) in base_problems:
-                continue
-            root = problem.key.split(".", 1)[0]
-            key = (
-                f"env_overrides.{env_id}.{problem.key}"
-                if root in extra
-                else f"overrides.{problem.key}"
-            )
-            self.problem(entry, key, f"{problem.message} (for {env_id})")
-
     def env_kwargs(
-        self, runs: list[RunConfig], algorithms: Mapping[str, Any]
+        self, runs: list[RunConfig], algorithms: Mapping[str, AlgorithmSection]
     ) -> dict[str, dict[str, Any]]:
         """Env id -> the env_kwargs of its runs (those of its first algorithm), with a problem
         for each algorithm that runs it with others: one random baseline per env id."""
@@ -463,9 +518,18 @@ class _Checker:
             other = first.setdefault(run.env_id, run)
             if run.env_kwargs == other.env_kwargs or run.seed != other.seed:
                 continue  # one problem per algorithm, not per seed
+            section = algorithms[run.name]
+            extra = (section.env_overrides or {}).get(run.env_id, {})
+            key = (
+                f"env_overrides.{run.env_id}.env_kwargs"
+                if "env_kwargs" in extra
+                else "overrides.env_kwargs"
+                if "env_kwargs" in (section.overrides or {})
+                else "config"  # the config entry's, or none
+            )
             self.problem(
                 f"algorithms.{run.name}",
-                _env_kwargs_key(algorithms.get(run.name), run.env_id),
+                key,
                 f"env_kwargs {run.env_kwargs!r} for {run.env_id}, but algorithms.{other.name} "
                 f"runs it with {other.env_kwargs!r}: a runs folder normalizes each env by one "
                 "random-policy baseline, measured with one env_kwargs; give these runs the same "
@@ -484,82 +548,56 @@ class _Checker:
             ) from None
         if not isinstance(data, dict):
             raise SpecError([Problem(self.file, "-", "-", "a spec must be a mapping of keys")])
-        self.unknown_keys("-", data, TOP_KEYS)
-        for key in ("algorithms", "envs"):
-            if key not in data:
-                self.problem("-", key, "missing")
-
-        name = data.get("name", self.path.stem)
-        if not isinstance(name, str) or not name or "/" in name:
-            self.problem("-", "name", f"must be a non-empty string without '/', got {name!r}")
-            name = self.path.stem
-        env_ids = self.envs(data.get("envs", []))
-        seeds = self.seeds(data.get("seeds", 1))
-        budgets = self.budget(data.get("budget"), env_ids)
-        evaluation = self.section("eval", data.get("eval"), DEFAULT_EVAL)
-        baselines = self.section(
-            "baselines", data.get("baselines"), {"episodes": DEFAULT_BASELINE_EPISODES}
-        )
-        device = data.get("device", "cpu")
-        if not isinstance(device, str):
-            self.problem("-", "device", f"must be a string like 'cpu' or 'cuda', got {device!r}")
-        max_retries = data.get("max_retries", 2)
-        if not _is_int(max_retries) or max_retries < 0:
-            self.problem("-", "max_retries", f"must be an integer >= 0, got {max_retries!r}")
-        episode_log = data.get("episode_log", False)
-        if not isinstance(episode_log, bool):
-            self.problem("-", "episode_log", f"must be true or false, got {episode_log!r}")
-            episode_log = False
-
-        algorithms = data.get("algorithms", {})
-        if isinstance(algorithms, list):
-            algorithms = dict.fromkeys(algorithms)
-        if not isinstance(algorithms, Mapping) or not algorithms:
-            self.problem("algorithms", "-", "must be a non-empty mapping (or list) of names")
-            algorithms = {}
+        listed = data.get("algorithms")
+        if isinstance(listed, list) and all(isinstance(name, str) for name in listed):
+            data["algorithms"] = dict.fromkeys(listed)  # names only: every default
+        spec = self.section(SpecFile, data, "-")
+        if spec is _BAD:
+            raise SpecError(self.problems)
+        name = self.path.stem if spec.name is None else spec.name
+        env_ids = self.envs(spec.envs)
+        seeds = spec.seeds if isinstance(spec.seeds, list) else list(range(spec.seeds))
+        if len(set(seeds)) != len(seeds):
+            self.problem("seeds", "-", f"repeated seeds in {seeds}")
+            seeds = list(dict.fromkeys(seeds))
+        budgets = self.budget(spec.budget, env_ids)
         runs: list[RunConfig] = []
-        for algo_name, value in algorithms.items():
-            if not isinstance(algo_name, str) or "/" in algo_name:
-                self.problem("algorithms", str(algo_name), "a name must be a string without '/'")
-                continue
-            checked = self.algorithm(algo_name, value, env_ids)
+        for algo_name, section in spec.algorithms.items():
+            checked = self.algorithm(algo_name, section, env_ids)
             if checked is None:
                 continue
             algo, config_path, entries = checked
             for env_id, merged in entries.items():
-                budget = budgets.get(env_id) or merged.get("n_timesteps")
+                budget = budgets[env_id] or merged.get("n_timesteps")
                 if not isinstance(budget, (int, float)) or budget <= 0:
                     self.problem(
                         "budget", env_id, "no budget and no n_timesteps in the config entry"
                     )
                     continue
                 hyperparams = {k: v for k, v in merged.items() if k != "n_timesteps"}
-                for seed in seeds:
-                    runs.append(
-                        RunConfig(
-                            name=algo_name,
-                            algo=algo,
-                            env_id=env_id,
-                            seed=seed,
-                            budget=int(budget),
-                            eval_every=evaluation["every"],
-                            eval_episodes=evaluation["episodes"],
-                            hyperparams=hyperparams,
-                            config_file=str(config_path),
-                            device=device if isinstance(device, str) else "cpu",
-                            episode_log=episode_log,
-                        )
+                runs += [
+                    RunConfig(
+                        name=algo_name,
+                        algo=algo,
+                        env_id=env_id,
+                        seed=seed,
+                        budget=int(budget),
+                        eval_every=spec.eval.every,
+                        eval_episodes=spec.eval.episodes,
+                        hyperparams=hyperparams,
+                        config_file=str(config_path),
+                        device=spec.device,
+                        episode_log=spec.episode_log,
                     )
+                    for seed in seeds
+                ]
         # Env by env, seed by seed, every algorithm side by side: a sweep stopped half-way
         # leaves complete comparisons on the first tasks rather than one algorithm everywhere.
-        names = list(algorithms)
+        names = list(spec.algorithms)
         runs.sort(key=lambda r: (env_ids.index(r.env_id), seeds.index(r.seed), names.index(r.name)))
-        env_kwargs = self.env_kwargs(runs, algorithms)
+        env_kwargs = self.env_kwargs(runs, spec.algorithms)
         if runs_dir is None:
-            runs_dir = data.get("runs_dir", DEFAULT_RUNS_ROOT / name)
-            if not isinstance(runs_dir, str | Path):
-                self.problem("-", "runs_dir", f"must be a path, got {runs_dir!r}")
-                runs_dir = DEFAULT_RUNS_ROOT / name
+            runs_dir = DEFAULT_RUNS_ROOT / name if spec.runs_dir is None else spec.runs_dir
         if self.problems:
             raise SpecError(self.problems)
         return Spec(
@@ -568,23 +606,10 @@ class _Checker:
             runs_dir=Path(runs_dir).expanduser().resolve(),
             runs=tuple(runs),
             env_ids=tuple(env_ids),
-            baseline_episodes=baselines["episodes"],
-            max_retries=int(max_retries),
+            baseline_episodes=spec.baselines.episodes,
+            max_retries=spec.max_retries,
             env_kwargs=env_kwargs,
         )
-
-
-def _env_kwargs_key(value: Any, env_id: str) -> str:
-    """The key of an algorithm entry that gives ``env_id`` its env_kwargs."""
-    value = value if isinstance(value, Mapping) else {}
-    extra = value.get("env_overrides")
-    item = extra.get(env_id) if isinstance(extra, Mapping) else None
-    if isinstance(item, Mapping) and "env_kwargs" in item:
-        return f"env_overrides.{env_id}.env_kwargs"
-    overrides = value.get("overrides")
-    if isinstance(overrides, Mapping) and "env_kwargs" in overrides:
-        return "overrides.env_kwargs"
-    return "config"  # the config entry's, or none
 
 
 def load_spec(path: str | Path, runs_dir: str | Path | None = None) -> Spec:

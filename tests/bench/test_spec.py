@@ -102,6 +102,46 @@ def test_every_problem_names_file_entry_and_key(write_yaml: Callable[[str, Any],
         assert piece in text, f"{piece!r} not in:\n{text}"
 
 
+def test_wrong_values_name_the_key_and_what_it_must_be(
+    write_yaml: Callable[[str, Any], Path],
+) -> None:
+    env = "ddpg_envs/CartpoleBalance-v0"
+    path = write_yaml(
+        "bad.yml",
+        {
+            "name": "a/b",
+            "runs_dir": 5,
+            "device": 3,
+            "max_retries": -1,
+            "eval": [1],
+            "baselines": {"episodes": 0},
+            "budget": {"default": 0},
+            "envs": [env],
+            "algorithms": {
+                "td3": {"overrides": [1], "env_overrides": {env: 3}},
+                "sac": 5,
+                "x/y": {},
+            },
+        },
+    )
+    text = "\n".join(problems(path))
+    expected = [
+        "entry '-': key 'name': must be a non-empty string without '/', got 'a/b'",
+        "entry '-': key 'runs_dir': must be a path, got 5",
+        "entry '-': key 'device': must be a string like 'cpu' or 'cuda', got 3",
+        "entry '-': key 'max_retries': must be an integer >= 0, got -1",
+        "entry 'eval': key '-': must be a mapping with keys ['episodes', 'every']",
+        "entry 'baselines': key 'episodes': must be a positive integer, got 0",
+        "entry 'budget': key 'default': must be a positive integer, got 0",
+        "entry 'algorithms.td3': key 'overrides': must be a mapping, got [1]",
+        f"entry 'algorithms.td3': key 'env_overrides.{env}': must be a mapping, got 3",
+        "entry 'algorithms.sac': key '-': must be a mapping with keys",
+        "entry 'algorithms': key 'x/y': a name must be a non-empty string without '/'",
+    ]
+    for piece in expected:
+        assert piece in text, f"{piece!r} not in:\n{text}"
+
+
 def test_problems_of_a_config_file_name_that_file(
     write_yaml: Callable[[str, Any], Path],
 ) -> None:
