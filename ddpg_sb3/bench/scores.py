@@ -41,14 +41,17 @@ def load_runs(runs_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
         config = store.config()["config"]  # type: ignore[index]
         rows = store.evaluations()
         done = store.done()
+        # run.json keeps the budget of the first start; done.json, written only when a budget
+        # is reached (and removed when a larger one reopens the run), the one it finished at.
+        budget = done.get("budget", done["steps"]) if done is not None else config["budget"]
         runs.append(
             {
                 "algo": config["name"],
                 "env": config["env_id"],
                 "seed": config["seed"],
-                "budget": config["budget"],
+                "budget": budget,
                 "last_step": rows[-1]["step"] if rows else 0,
-                "finished": done is not None and done["steps"] >= config["budget"],
+                "finished": done is not None and done["steps"] >= budget,
                 "folder": str(run_json.parent.relative_to(runs_dir)),
                 # Evaluations up to here measure the untrained policy (None: not recorded).
                 "learning_starts": config.get("hyperparams", {}).get("learning_starts"),

@@ -48,3 +48,17 @@ def test_done_below_a_larger_budget(tmp_path):
     # ... with one it resumes from it
     _checkpoint(store, 1000)
     assert store.status(2000).state == RESUMABLE
+
+
+def test_the_report_takes_the_budget_a_run_finished_at(tmp_path):
+    """run.json keeps the first start's budget; a run finished at a smaller (or larger) budget
+    since counts as finished at that one."""
+    from ddpg_sb3.bench.scores import load_runs
+
+    store = RunStore(tmp_path / "td3" / "Pendulum-v1" / "seed_0")
+    store.write_config(
+        {"name": "td3", "env_id": "Pendulum-v1", "seed": 0, "budget": 5000}, "synthetic"
+    )
+    store.mark_done({"steps": 2000, "budget": 2000})
+    _, runs = load_runs(tmp_path)
+    assert runs.loc[0, "budget"] == 2000 and bool(runs.loc[0, "finished"])
