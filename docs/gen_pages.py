@@ -67,7 +67,8 @@ RESULT_TITLES: dict[str, tuple[str, str]] = {
     ),
     "arm_reacher": (
         "20-arm Reacher",
-        "`ArmReacher-v0` with its sources' recipe: training episodes and episodes until solved",
+        "`ArmReacher-v0`: its sources' DDPG recipe, with and without the pre-tanh penalty, and "
+        "PPO; training episodes and episodes until solved",
     ),
     "arm_reacher_goal_0.1": (
         "20-arm Reacher, 0.1 m goal",

@@ -1,7 +1,7 @@
 # The 20-arm Reacher's own DDPG recipe (the Udacity Deep Reinforcement Learning Nanodegree's
 # project 2, "Continuous Control"), for ddpg_paper (PaperDDPG). It is not the paper's recipe,
 # which stays in ddpg_paper.yml's entry for the same id; this file has that one entry only.
-# Used by benchmarks/specs/arm_reacher_solved.yml, or on its own:
+# Used by benchmarks/specs/arm_reacher_pre_tanh_l2.yml, or on its own:
 #   ddpg-zoo check zoo_configs/ddpg_armreacher.yml
 #   ddpg-zoo train --algo ddpg_paper --env ddpg_envs/ArmReacher-v0 \
 #       -conf zoo_configs/ddpg_armreacher.yml
@@ -41,7 +41,11 @@ ddpg_envs/ArmReacher-v0:
   train_freq: 20  # steps of the 20 arms (400 transitions) between updates ...
   gradient_steps: 10  # ... 10 gradient steps each time
   critic_max_grad_norm: 1.0
-  actor_pre_tanh_l2: 0.0  # the sources' actor loss, -mean Q (PaperDDPG's default adds 0.01)
+  # The one departure from the sources: PaperDDPG's default L2 penalty on the actor's pre-tanh
+  # outputs. With the sources' loss (-mean Q, actor_pre_tanh_l2: 0.0) the actor saturates at
+  # +-1 and seeds sit near random for 100-250 episodes or never solve; with it, 3 of 3 seeds
+  # solve (benchmarks/results/arm_reacher).
+  actor_pre_tanh_l2: 0.01
   # One OU process per arm, reset at its episode end; the paper's discrete process (dt 1).
   action_noise: {type: ornstein-uhlenbeck, sigma: 0.2, theta: 0.15, dt: 1.0}
   policy_kwargs:

@@ -11,7 +11,7 @@ algorithms:
   ddpg_armreacher:
     algo: ddpg_paper
     config: zoo_configs/ddpg_armreacher.yml
-    overrides: {env_kwargs: {goal_radius: 0.1}}
+    overrides: {actor_pre_tanh_l2: 0.0, env_kwargs: {goal_radius: 0.1}}  # the loss it ran with
 envs: [ddpg_envs/ArmReacher-v0]
 seeds: [0]
 budget: 10000000

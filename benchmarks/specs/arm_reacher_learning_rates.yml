@@ -17,8 +17,11 @@ algorithms:
   ddpg_armreacher_template_lr:
     algo: ddpg_paper
     config: zoo_configs/ddpg_armreacher.yml
-    overrides:
-      {actor_learning_rate: 0.0001, critic_learning_rate: 0.001, env_kwargs: {goal_radius: 0.2}}
+    overrides:  # the recipe's actor loss then (actor_pre_tanh_l2: 0.0), as the recipe's runs
+      actor_learning_rate: 0.0001
+      critic_learning_rate: 0.001
+      actor_pre_tanh_l2: 0.0
+      env_kwargs: {goal_radius: 0.2}
 envs: [ddpg_envs/ArmReacher-v0]
 seeds: [0, 1]
 budget: 2200000

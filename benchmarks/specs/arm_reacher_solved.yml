@@ -27,13 +27,16 @@ algorithms:
   ddpg_armreacher:
     algo: ddpg_paper
     config: zoo_configs/ddpg_armreacher.yml
-    overrides: {env_kwargs: {goal_radius: 0.2}}
+    # The sources' actor loss, which these runs had (the config adds PaperDDPG's pre-tanh
+    # penalty since: benchmarks/specs/arm_reacher_pre_tanh_l2.yml).
+    overrides: {actor_pre_tanh_l2: 0.0, env_kwargs: {goal_radius: 0.2}}
   # The Udacity template's learning rates instead of Prado's (see the config's comment):
   # ddpg_armreacher_template_lr:
   #   algo: ddpg_paper
   #   config: zoo_configs/ddpg_armreacher.yml
   #   overrides:
-  #     {actor_learning_rate: 0.0001, critic_learning_rate: 0.001, env_kwargs: {goal_radius: 0.2}}
+  #     {actor_learning_rate: 0.0001, critic_learning_rate: 0.001, actor_pre_tanh_l2: 0.0,
+  #      env_kwargs: {goal_radius: 0.2}}
 envs: [ddpg_envs/ArmReacher-v0]
 seeds: 2
 budget: 10000000
