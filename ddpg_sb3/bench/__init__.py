@@ -14,9 +14,12 @@ In Python::
 
 Modules: :mod:`~ddpg_sb3.bench.spec` (the spec format and its checks),
 :mod:`~ddpg_sb3.bench.run` (one run: training, evaluation, checkpoints, resume),
-:mod:`~ddpg_sb3.bench.store` (the files of a run folder), :mod:`~ddpg_sb3.bench.sweep` (Ray),
+:mod:`~ddpg_sb3.bench.store` (the files of a run folder and its status),
+:mod:`~ddpg_sb3.bench.provenance` (what a run records of how it was made),
+:mod:`~ddpg_sb3.bench.sweep` (the sweep, on Ray),
 :mod:`~ddpg_sb3.bench.baselines` (random policy, planner), :mod:`~ddpg_sb3.bench.episodes`
-(training-episode logs, "solved" marks), :mod:`~ddpg_sb3.bench.scores`,
+(training-episode logs, "solved" marks), :mod:`~ddpg_sb3.bench.scores` (loading and
+normalizing scores),
 :mod:`~ddpg_sb3.bench.aggregate` and :mod:`~ddpg_sb3.bench.report` (the report).
 """
 
