@@ -5,6 +5,8 @@ before anything runs, each naming the file, the entry and the key."""
 from __future__ import annotations
 
 import dataclasses
+import difflib
+from collections.abc import Iterable
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,3 +32,9 @@ class ProblemsError(ValueError):
         self.problems = problems
         lines = "\n".join(f"  {p}" for p in problems)
         super().__init__(f"invalid {self.what} ({len(problems)} problem(s)):\n{lines}")
+
+
+def did_you_mean(word: str, known: Iterable[str]) -> str:
+    """``"; did you mean 'x'?"`` naming the closest of ``known`` to ``word``, or ``""``."""
+    close = difflib.get_close_matches(word, list(known), n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""

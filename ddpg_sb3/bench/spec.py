@@ -53,7 +53,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import difflib
 import types
 import typing
 from collections.abc import Callable, Mapping
@@ -66,7 +65,7 @@ from rl_zoo3.utils import ALGOS, EnvironmentName
 
 from ddpg_envs import registry
 from ddpg_sb3.multiseed import EVAL_SEED_OFFSET
-from ddpg_sb3.problems import Problem, ProblemsError
+from ddpg_sb3.problems import Problem, ProblemsError, did_you_mean
 from ddpg_sb3.zoo.algos import ALGO_NAME, register
 from ddpg_sb3.zoo.config_files import CONFIG_DIR
 from ddpg_sb3.zoo.validation import accepts, check_entry, type_name
@@ -342,11 +341,6 @@ def _join(entry: str, key: str) -> str:
     return key if entry in ("", "-") else f"{entry}.{key}" if key else entry
 
 
-def _hint(word: str, known: list[str]) -> str:
-    close = difflib.get_close_matches(word, known, n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
-
-
 class _Checker:
     """Reads and checks one spec file, collecting every problem."""
 
@@ -394,7 +388,7 @@ class _Checker:
         known = [field.name for field in fields]
         for key in value:
             if key not in known:
-                hint = _hint(str(key), known)
+                hint = did_you_mean(str(key), known)
                 self.problem(entry, str(key), f"unknown key; known: {sorted(known)}{hint}")
         hints = typing.get_type_hints(cls, include_extras=True)
         read = {}
@@ -421,7 +415,7 @@ class _Checker:
             elif item in gym.registry:
                 ids.append(item)
             else:
-                hint = _hint(item, [*SUITES, *gym.registry])
+                hint = did_you_mean(item, [*SUITES, *gym.registry])
                 self.problem(
                     "envs", item, f"not a registered env id nor a suite {sorted(SUITES)}{hint}"
                 )
@@ -433,7 +427,9 @@ class _Checker:
             return dict.fromkeys(env_ids, value)
         for key in value:
             if key != "default" and key not in env_ids:
-                self.problem("budget", key, f"not one of the spec's envs{_hint(key, env_ids)}")
+                self.problem(
+                    "budget", key, f"not one of the spec's envs{did_you_mean(key, env_ids)}"
+                )
         return {env_id: value.get(env_id, value.get("default")) for env_id in env_ids}
 
     def config(self, path: Path) -> dict[str, Any] | None:
@@ -460,7 +456,7 @@ class _Checker:
             self.problem(
                 entry,
                 "-" if section.algo is None else "algo",
-                f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}{_hint(algo, list(ALGOS))}",
+                f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}{did_you_mean(algo, ALGOS)}",
             )
             return None
         default_config = str(CONFIG_DIR / f"{algo}.yml")
@@ -474,7 +470,7 @@ class _Checker:
                 self.problem(
                     entry,
                     f"env_overrides.{env_id}",
-                    f"not one of the spec's envs{_hint(env_id, env_ids)}",
+                    f"not one of the spec's envs{did_you_mean(env_id, env_ids)}",
                 )
         if config is None:
             return None

@@ -24,7 +24,6 @@ Every problem names the file, the entry and the key (:class:`ddpg_sb3.problems.P
 from __future__ import annotations
 
 import collections.abc
-import difflib
 import inspect
 import re
 import types
@@ -39,7 +38,7 @@ from rl_zoo3.utils import ALGOS, get_class_by_name
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.buffers import ReplayBuffer
 
-from ddpg_sb3.problems import Problem, ProblemsError
+from ddpg_sb3.problems import Problem, ProblemsError, did_you_mean
 from ddpg_sb3.signatures import Parameters, env_parameters, parameters
 from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE, noise_mapping_errors
 from ddpg_sb3.zoo.config_files import TASK_RECIPE_FILES
@@ -158,11 +157,6 @@ def _value_problem(tp: Any, value: Any) -> str | None:
     return None if accepts(tp, value) else _type_problem(tp, value)
 
 
-def _hint(key: str, known: collections.abc.Iterable[str]) -> str:
-    close = difflib.get_close_matches(key, list(known), n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
-
-
 def _zoo_eval(expression: str) -> Any:
     """``expression`` evaluated as rl_zoo3 evaluates ``replay_buffer_class`` (in its
     exp_manager module)."""
@@ -201,7 +195,7 @@ class _EntryChecker:
             elif special is not None:
                 special(value)
             elif key not in accepted:
-                hint = _hint(key, sorted(set(accepted) - set(PASSED_BY_ZOO) - {"self"}))
+                hint = did_you_mean(key, sorted(set(accepted) - set(PASSED_BY_ZOO) - {"self"}))
                 self.problem(key, f"unknown key for {self.algo} ({self.algo_class.__name__}){hint}")
             elif (problem := _value_problem(accepted[key], value)) is not None:
                 self.problem(key, problem)
@@ -274,7 +268,7 @@ class _EntryChecker:
             return
         for name, item in value.items():
             if accepted.unknown(name):
-                hint = _hint(str(name), accepted.types)
+                hint = did_you_mean(str(name), accepted.types)
                 self.problem(f"{key}.{name}", f"unknown key for {owner}{hint}")
             elif (problem := _value_problem(accepted.types.get(name, Any), item)) is not None:
                 self.problem(f"{key}.{name}", problem)
@@ -312,7 +306,7 @@ class _EntryChecker:
 def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Problem]:
     """Problems of one entry of ``file`` for ``algo`` (a key of rl_zoo3's ``ALGOS``)."""
     if entry not in gym.registry and entry not in SPECIAL_ENTRIES:
-        hint = _hint(entry, gym.registry)
+        hint = did_you_mean(entry, gym.registry)
         return [Problem(file, entry, "-", f"{entry!r} is not a registered environment id{hint}")]
     if not isinstance(hyperparams, dict):
         message = f"an entry must be a mapping of keys, got {type(hyperparams).__name__}"
