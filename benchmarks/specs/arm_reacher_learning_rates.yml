@@ -3,12 +3,9 @@
 # score +30 by episode 20-100): the recipe's Adam rate, 5e-5 for actor and critic, with 500
 # gradient steps per episode, is too slow for a sparse +0.1 reward. The test: the Udacity
 # template's rates (actor 1e-4, critic 1e-3, the rates of the DDPG paper) and nothing else
-# changed. Planned as seeds 0-2 x 275 episodes; stopped at 110 episodes (2.2M arm-steps) on seeds
-# 0 and 1, both below the random policy (0.02-0.13 per 10 episodes, against the recipe's
-# 0.17-0.57): every action of both actors sits at +-1 (pre-tanh outputs 8-42) while seed 0's
-# critic asks for smaller actions on every sampled state (the saturation of
-# benchmarks/results/pre_tanh_l2). Same folder as the recipe's runs, so the report puts them
-# side by side.
+# changed; seeds 0 and 1, 110 episodes (2.2M arm-steps). Both end below the random policy, their
+# actors saturated (benchmarks/results/arm_reacher/README.md). Same folder as the recipe's runs,
+# so the report puts them side by side.
 #   python -m ddpg_sb3.bench run benchmarks/specs/arm_reacher_learning_rates.yml --num-cpus 2
 #   python -m ddpg_sb3.bench report benchmarks/results/arm_reacher
 name: arm_reacher_learning_rates

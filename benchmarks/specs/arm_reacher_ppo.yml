@@ -3,8 +3,7 @@
 # the first 100-episode window that averages +30: ddpg_envs.mujoco.arm_reacher). The recipe is
 # zoo_configs/ppo_armreacher.yml (after the PPO agent of E. M. G. Prado's report, which solved
 # it in 342 episodes; the file says what follows the report and what SB3 does instead).
-# Seeds 0-2, 250 episodes (5M arm-steps; first planned as 500, cut once seed 0 averaged 39 over
-# its episodes 21-40).
+# Seeds 0-2, 250 episodes (5M arm-steps).
 #   python -m ddpg_sb3.bench run benchmarks/specs/arm_reacher_ppo.yml --num-cpus 2
 #   python -m ddpg_sb3.bench report benchmarks/results/arm_reacher
 name: arm_reacher_ppo
