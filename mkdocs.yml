@@ -93,6 +93,7 @@ nav:
   - Benchmark harness: benchmark.md
   - Reference planner: planner.md
   - Reproducibility: reproducibility.md
+  - Architecture: architecture.md
   - Results: results/
   - API reference:
       - reference/index.md
