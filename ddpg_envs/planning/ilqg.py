@@ -31,19 +31,17 @@ a documented surrogate where the reward has no gradient): no discount and no ter
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from ddpg_envs.mujoco import mujoco
 from ddpg_envs.planning.objectives import Objective, reward_derivatives
-from ddpg_envs.planning.simulation import STATE_SPEC, Simulation
+from ddpg_envs.planning.simulation import STATE_SPEC, Planner, Simulation
 
 #: Tassa et al.'s line search: 10^linspace(0, -3, 11).
 DEFAULT_LINE_SEARCH = tuple(float(a) for a in 10.0 ** np.linspace(0.0, -3.0, 11))
 
 
-class ILQGPlanner:
+class ILQGPlanner(Planner):
     """Receding-horizon iLQG; see the module docstring.
 
     Args:
@@ -80,15 +78,7 @@ class ILQGPlanner:
         fd_step: float = 1e-4,
         converged: float = 1e-9,
     ) -> None:
-        if horizon < 2:
-            raise ValueError(
-                f"ILQGPlanner: horizon must be at least 2 control steps, got {horizon}"
-            )
-        if iterations < 1 or warmup_iterations < 1:
-            raise ValueError(
-                "ILQGPlanner: iterations and warmup_iterations must be at least 1, got "
-                f"{iterations} and {warmup_iterations}"
-            )
+        super().__init__(simulation, objective, horizon, iterations, warmup_iterations)
         if not line_search_steps or any(not 0 < a <= 1 for a in line_search_steps):
             raise ValueError(
                 f"ILQGPlanner: line_search_steps must be in (0, 1], got {line_search_steps}"
@@ -98,52 +88,33 @@ class ILQGPlanner:
                 "ILQGPlanner: need 0 < mu_min <= mu_init <= mu_max and mu_factor > 1, got "
                 f"{mu_min}, {mu_init}, {mu_max}, {mu_factor}"
             )
-        self.sim = simulation
-        self.objective = objective
-        self.horizon = int(horizon)
-        self.iterations = int(iterations)
-        self.warmup_iterations = int(warmup_iterations)
         self.line_search_steps = tuple(sorted(line_search_steps, reverse=True))
         self.mu_init, self.mu_min, self.mu_max, self.mu_factor = mu_init, mu_min, mu_max, mu_factor
         self.convexify = convexify
         self.fd_step = fd_step
         self.converged = converged
 
-        model = simulation.model
-        self.nv, self.nu = model.nv, model.nu
-        self.n = 2 * model.nv  # tangent state: (qpos, qvel); nq == nv is checked by the objective
+        self.plan_length = self.horizon
+        self.n = (
+            2 * simulation.model.nv
+        )  # tangent state (qpos, qvel): the objective checks nq == nv
         self._x = slice(objective.qpos_offset, objective.qpos_offset + self.n)
-        self._scratch = mujoco.MjData(model)
-        self._jacp = np.zeros((3, model.nv))
+        self._jacp = np.zeros((3, simulation.model.nv))
         self.reset()
 
     def reset(self, seed: int | None = None) -> None:
         """Forgets the plan: the next :meth:`act` starts a new episode. iLQG is
         deterministic, so ``seed`` (accepted for a common interface) changes nothing."""
-        self.plan: np.ndarray | None = None
+        super().reset()
         self.mu = self.mu_init
         self._mu_rate = 1.0
-        self.last_plan_seconds = 0.0  # wall-clock time of the last act()
-        self.last_plan_cpu_seconds = 0.0  # and the process's CPU time in it
-        self.last_cost = float("nan")
         self._previous_k: np.ndarray | None = None
 
     # -- the MPC step -------------------------------------------------------------------------
-    def act(self, data: mujoco.MjData) -> np.ndarray:
-        """Plans from the state in ``data`` (the env's) and returns the plan's first action."""
-        start, cpu_start = time.perf_counter(), time.process_time()
-        state0 = self.sim.get_state(data)
-        self.objective.bind(data)
-        if self.plan is None:
-            self.plan = np.zeros((self.horizon, self.nu))
-            iterations = self.warmup_iterations
-        else:
-            self.plan = np.concatenate((self.plan[1:], self.plan[-1:]))
-            iterations = self.iterations
-        for _ in range(iterations):
-            self._iterate(state0)
-        self.last_plan_seconds = time.perf_counter() - start
-        self.last_plan_cpu_seconds = time.process_time() - cpu_start
+    def _shift(self, plan: np.ndarray) -> np.ndarray:
+        return np.concatenate((plan[1:], plan[-1:]))  # the last action repeated
+
+    def _first_action(self) -> np.ndarray:
         return self.plan[0].copy()
 
     def _iterate(self, state0: np.ndarray) -> None:
@@ -154,7 +125,6 @@ class ILQGPlanner:
         before = np.concatenate((state0[None], substeps[:-1]))  # before each physics step
         features = self.objective.features_of_states(states, self._scratch)
         cost = -float(np.sum(self.objective.planning_reward(features, plan)))
-        self.last_cost = cost
 
         derivatives = self._derivatives(before, states, features, plan)
         while True:
@@ -172,7 +142,6 @@ class ILQGPlanner:
             # Tassa et al. accept any actual reduction: z = actual / expected > 0.
             if new_cost < cost:
                 self.plan = new_plan
-                self.last_cost = new_cost
                 self._lower_mu()
                 return
         self._raise_mu()
@@ -244,12 +213,11 @@ class ILQGPlanner:
             n_free = mujoco.mju_boxQP(res, chol, index, h, q_u, low - plan[t], high - plan[t])
             if n_free < 0:
                 return None
-            kt = res.copy()
-            kk = np.zeros((m, n))
+            k[t] = res
+            kt, kk = k[t], big_k[t]
             if n_free > 0:
                 free = index[:n_free]
                 kk[free] = -np.linalg.solve(h[np.ix_(free, free)], q_ux[free])
-            k[t], big_k[t] = kt, kk
             # Cost-to-go with the unregularized Q (Tassa et al. 2012, eq. 11).
             quu_k = q_uu @ kt
             dv1 += float(kt @ q_u)
@@ -296,10 +264,8 @@ class ILQGPlanner:
         self.mu = max(self.mu * self._mu_rate, self.mu_min)
 
 
+_DIVERGED = tuple(getattr(mujoco.mjtWarning, f"mjWARN_BAD{x}") for x in ("QACC", "QPOS", "QVEL"))
+
+
 def _diverged(data: mujoco.MjData) -> bool:
-    warnings = data.warning
-    return bool(
-        warnings[mujoco.mjtWarning.mjWARN_BADQACC].number
-        or warnings[mujoco.mjtWarning.mjWARN_BADQPOS].number
-        or warnings[mujoco.mjtWarning.mjWARN_BADQVEL].number
-    )
+    return any(data.warning[w].number for w in _DIVERGED)

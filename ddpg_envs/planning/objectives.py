@@ -13,7 +13,7 @@ Each objective has two rewards:
   the tests compare it with the env.
 * :meth:`Objective.planning_reward`: what iLQG maximizes. It equals :meth:`reward` except where
   the task's reward is flat or an indicator and so gives a gradient-based planner nothing to
-  follow; each such **surrogate** is documented on its class (see :data:`SURROGATES`).
+  follow; :data:`SURROGATES` lists each such **surrogate** and why.
 
 Features and their Jacobian (:meth:`Objective.feature_jacobian`) are what the iLQG planner chains
 with the dynamics Jacobians: the reward's derivatives are taken in the low-dimensional feature
@@ -23,8 +23,8 @@ space by finite differences (:func:`reward_derivatives`), then mapped to the sta
 from __future__ import annotations
 
 import abc
+import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -99,72 +99,61 @@ def _linear_up_to(x: np.ndarray, full: float) -> np.ndarray:
     return np.minimum(x / full, 1.0)
 
 
-# --- features --------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Feature:
-    """One coordinate the reward reads.
-
-    Attributes:
-        kind: ``"qpos"`` (a joint position), ``"qvel"`` (a joint velocity) or ``"site"`` (one
-            world coordinate of a site).
-        index: the qpos address, the dof address or the site id.
-        axis: the world axis (0, 1, 2) of a ``"site"`` feature.
-    """
-
-    kind: str
-    index: int
-    axis: int = 0
-
-
-def joint_position(model: mujoco.MjModel, joint: str) -> Feature:
-    return Feature("qpos", int(model.joint(joint).qposadr[0]))
-
-
-def joint_velocity(model: mujoco.MjModel, joint: str) -> Feature:
-    return Feature("qvel", int(model.joint(joint).dofadr[0]))
-
-
-def site_position(model: mujoco.MjModel, site: str, axis: int) -> Feature:
-    return Feature("site", int(model.site(site).id), axis)
-
-
+# --- objectives ------------------------------------------------------------------------------
 class Objective(abc.ABC):
     """A task's reward over feature arrays; see the module docstring.
 
-    Subclasses set :attr:`features` in their constructor and implement :meth:`reward`; they
-    override :meth:`planning_reward` where they need a surrogate and :meth:`fallen` where the
-    task terminates.
+    Subclasses list the coordinates their reward reads in :attr:`FEATURES` and implement
+    :meth:`reward`; they override :meth:`planning_reward` where they need a surrogate and
+    :meth:`fallen` where the task terminates.
 
     Args:
         model: the env's compiled model (feature addresses are resolved on it).
-        features: the coordinates the reward reads, in the order :meth:`reward` expects.
+        task: the env's task.
     """
 
-    def __init__(self, model: mujoco.MjModel, features: list[Feature]) -> None:
+    #: The coordinates the reward reads, in the order :meth:`reward` expects: ``("qpos", joint)``
+    #: (a joint position), ``("qvel", joint)`` (a joint velocity) or ``("site", site, axis)``
+    #: (one world coordinate of a site).
+    FEATURES: tuple[tuple, ...] = ()
+    #: The world axes of the mocap body ``"target"`` that :meth:`bind` reads into
+    #: :attr:`target`, for a task whose reward reads a target the planner cannot move.
+    TARGET_AXES: tuple[int, ...] = ()
+
+    def __init__(self, model: mujoco.MjModel, task: Task) -> None:
         if model.nq != model.nv:
             raise ValueError(
                 f"{type(self).__name__}: the planner needs nq == nv (hinge and slide joints "
                 f"only), the model has nq={model.nq}, nv={model.nv}"
             )
         self.model = model
-        self.features = tuple(features)
-        self.n_features = len(features)
+        self.task = task
+        self.n_features = len(self.FEATURES)
         self.nu = model.nu
-        kinds = [f.kind for f in features]
-        self._qpos_cols = np.array([f.index for f in features if f.kind == "qpos"], dtype=int)
-        self._qvel_cols = np.array([f.index for f in features if f.kind == "qvel"], dtype=int)
-        self._qpos_rows = np.array([i for i, k in enumerate(kinds) if k == "qpos"], dtype=int)
-        self._qvel_rows = np.array([i for i, k in enumerate(kinds) if k == "qvel"], dtype=int)
-        self._sites = [(i, f.index, f.axis) for i, f in enumerate(features) if f.kind == "site"]
+        rows = {"qpos": [], "qvel": []}
+        cols = {"qpos": [], "qvel": []}
+        self._sites = []
+        for row, (kind, name, *axis) in enumerate(self.FEATURES):
+            if kind == "site":
+                self._sites.append((row, int(model.site(name).id), axis[0]))
+            else:
+                joint = model.joint(name)
+                rows[kind].append(row)
+                cols[kind].append(int((joint.qposadr if kind == "qpos" else joint.dofadr)[0]))
+        self._qpos_rows, self._qvel_rows = (np.array(rows[k], dtype=int) for k in rows)
+        self._qpos_cols, self._qvel_cols = (np.array(cols[k], dtype=int) for k in cols)
         self.needs_kinematics = bool(self._sites)
         # Offsets of qpos and qvel in a mjSTATE_FULLPHYSICS vector (time comes first).
         self.qpos_offset = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
         self.qvel_offset = self.qpos_offset + model.nq
-        self.context: dict[str, np.ndarray] = {}
+        if self.TARGET_AXES:
+            self._mocap = int(model.body_mocapid[model.body("target").id])
 
-    def bind(self, data: mujoco.MjData) -> None:  # noqa: B027  (optional hook)
-        """Reads what the reward needs beyond the features and the planner cannot change (e.g.
-        the target's position) from the state the plan starts from."""
+    def bind(self, data: mujoco.MjData) -> None:
+        """Reads the target's position, which the planner cannot change, from the state the
+        plan starts from (for a task with :attr:`TARGET_AXES`)."""
+        if self.TARGET_AXES:
+            self.target = data.mocap_pos[self._mocap, list(self.TARGET_AXES)]
 
     @abc.abstractmethod
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -172,7 +161,8 @@ class Objective(abc.ABC):
         the step and the action ``u`` (``(..., nu)``, within bounds); shape ``(...)``."""
 
     def planning_reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """The reward iLQG maximizes: :meth:`reward` unless the subclass documents a surrogate."""
+        """The reward iLQG maximizes: :meth:`reward` unless :data:`SURROGATES` names a
+        surrogate."""
         return self.reward(f, u)
 
     def fallen(self, f: np.ndarray) -> np.ndarray:
@@ -221,40 +211,23 @@ class Objective(abc.ABC):
                 out[row, :nv] = jacp[axis]
 
 
-# --- the tasks' objectives -------------------------------------------------------------------
+# --- the tasks' objectives (their surrogates: SURROGATES) ------------------------------------
 class CartpoleObjective(Objective):
-    """Cart-pole (swing-up and balance). Features: cart position, pole angle, pole rate.
+    """Cart-pole (swing-up and balance, dense and sparse)."""
 
-    Surrogate: none for the dense reward. The sparse reward (an indicator of the success
-    region) is planned with the dense reward as its surrogate.
-    """
-
-    def __init__(self, model: mujoco.MjModel, task: Cartpole) -> None:
-        super().__init__(
-            model,
-            [
-                joint_position(model, "slider"),
-                joint_position(model, "hinge"),
-                joint_velocity(model, "hinge"),
-            ],
-        )
-        self.sparse = task.sparse
-        self._centered = task._centered
-        self._small_velocity = task._small_velocity
-        self._sparse_centered = task._sparse_centered
-        self._sparse_upright = task._sparse_upright
+    FEATURES = (("qpos", "slider"), ("qpos", "hinge"), ("qvel", "hinge"))
 
     def _dense(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
         x, theta, theta_dot = f[..., 0], f[..., 1], f[..., 2]
         upright = (np.cos(theta) + 1.0) / 2.0
-        centered = (1.0 + tolerance_array(x, self._centered)) / 2.0
-        small_velocity = (1.0 + tolerance_array(theta_dot, self._small_velocity)) / 2.0
+        centered = (1.0 + tolerance_array(x, self.task._centered)) / 2.0
+        small_velocity = (1.0 + tolerance_array(theta_dot, self.task._small_velocity)) / 2.0
         return upright * centered * small_control_array(u) * small_velocity
 
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        if self.sparse:
-            centered = tolerance_array(f[..., 0], self._sparse_centered)
-            return centered * tolerance_array(np.cos(f[..., 1]), self._sparse_upright)
+        if self.task.sparse:
+            centered = tolerance_array(f[..., 0], self.task._sparse_centered)
+            return centered * tolerance_array(np.cos(f[..., 1]), self.task._sparse_upright)
         return self._dense(f, u)
 
     def planning_reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -262,112 +235,81 @@ class CartpoleObjective(Objective):
 
 
 class ReacherObjective(Objective):
-    """Reacher (random and fixed target). Features: fingertip x, y. The target comes from the
-    state the plan starts from (a mocap body). Surrogate: none."""
+    """Reacher (random and fixed target): the fingertip's distance to the target."""
 
-    def __init__(self, model: mujoco.MjModel, task: Reacher) -> None:
-        super().__init__(
-            model, [site_position(model, "fingertip", 0), site_position(model, "fingertip", 1)]
-        )
-        self._near = task._near
-        self._mocap = int(model.body_mocapid[model.body("target").id])
-
-    def bind(self, data: mujoco.MjData) -> None:
-        self.context["target"] = data.mocap_pos[self._mocap, :2].copy()
+    FEATURES = (("site", "fingertip", 0), ("site", "fingertip", 1))
+    TARGET_AXES = (0, 1)
 
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        target = self.context["target"]
-        distance = np.hypot(target[0] - f[..., 0], target[1] - f[..., 1])
-        return tolerance_array(distance, self._near) * small_control_array(u)
+        distance = np.hypot(self.target[0] - f[..., 0], self.target[1] - f[..., 1])
+        return tolerance_array(distance, self.task._near) * small_control_array(u)
 
 
 class GripperObjective(Objective):
-    """Gripper (fixed and random). Features: grasp site x, z and box centre x, z. The target
-    comes from the state the plan starts from. Surrogate: none."""
+    """Gripper (fixed and random): grasp site x, z and the box's slide joints x, z."""
+
+    FEATURES = (
+        ("site", "grasp", 0),
+        ("site", "grasp", 2),
+        ("qpos", "object_x"),
+        ("qpos", "object_z"),
+    )
+    TARGET_AXES = (0, 2)
 
     def __init__(self, model: mujoco.MjModel, task: Gripper) -> None:
-        super().__init__(
-            model,
-            [
-                site_position(model, "grasp", 0),
-                site_position(model, "grasp", 2),
-                joint_position(model, "object_x"),
-                joint_position(model, "object_z"),
-            ],
-        )
+        super().__init__(model, task)
         origin = model.body("object").pos
         self._box_origin = np.array([origin[0], origin[2]])
-        self._reach = task._reach
-        self._place = task._place
-        self._mocap = int(model.body_mocapid[model.body("target").id])
-
-    def bind(self, data: mujoco.MjData) -> None:
-        self.context["target"] = data.mocap_pos[self._mocap, [0, 2]].copy()
 
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        target = self.context["target"]
+        target = self.target
         box_x = f[..., 2] + self._box_origin[0]
         box_z = f[..., 3] + self._box_origin[1]
-        reach = tolerance_array(np.hypot(f[..., 0] - box_x, f[..., 1] - box_z), self._reach)
-        place = tolerance_array(np.hypot(target[0] - box_x, target[1] - box_z), self._place)
+        reach = tolerance_array(np.hypot(f[..., 0] - box_x, f[..., 1] - box_z), self.task._reach)
+        place = tolerance_array(np.hypot(target[0] - box_x, target[1] - box_z), self.task._place)
         return small_control_array(u) * (reach + place) / 2.0
 
 
 class CheetahObjective(Objective):
-    """Cheetah and hard cheetah. Feature: forward velocity.
+    """Cheetah and hard cheetah: the forward velocity."""
 
-    Surrogate: ``run = min(v / 10, 1)``, the true ``clip(v / 10, 0, 1)`` without its flat part
-    below 0.
-    """
-
-    def __init__(self, model: mujoco.MjModel, task: Cheetah) -> None:
-        super().__init__(model, [joint_velocity(model, "rootx")])
-        self._run = task._run
+    FEATURES = (("qvel", "rootx"),)
 
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        return tolerance_array(f[..., 0], self._run) * small_control_array(u)
+        return tolerance_array(f[..., 0], self.task._run) * small_control_array(u)
 
     def planning_reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        return _linear_up_to(f[..., 0], self._run.lower) * small_control_array(u)
+        return _linear_up_to(f[..., 0], self.task._run.lower) * small_control_array(u)
 
 
 class WalkerObjective(Objective):
-    """Walker. Features: root height (rootz, relative to the model pose), pitch, forward velocity.
+    """Walker: root height (rootz, relative to the model pose), pitch, forward velocity.
 
-    Surrogate: ``move = min(v / move_speed, 1)`` (no flat part below 0) and no fall penalty (an
-    indicator). :meth:`fallen` is the task's termination, used by the sampling planner, which
-    scores a sample that falls with the penalty and nothing after it, exactly as the env does.
+    :meth:`fallen` is the task's termination, used by the sampling planner, which scores a
+    sample that falls with the penalty and nothing after it, exactly as the env does.
     """
 
-    def __init__(self, model: mujoco.MjModel, task: Walker) -> None:
-        super().__init__(
-            model,
-            [
-                joint_position(model, "rootz"),
-                joint_position(model, "rooty"),
-                joint_velocity(model, "rootx"),
-            ],
-        )
-        self._z0 = float(model.body("torso").pos[2])
-        self._standing = task._standing
-        self._move = task._move
+    FEATURES = (("qpos", "rootz"), ("qpos", "rooty"), ("qvel", "rootx"))
 
-    def _stand(self, f: np.ndarray) -> np.ndarray:
-        standing = tolerance_array(f[..., 0] + self._z0, self._standing)
+    def __init__(self, model: mujoco.MjModel, task: Walker) -> None:
+        super().__init__(model, task)
+        self._z0 = float(model.body("torso").pos[2])
+
+    def _walk(self, f: np.ndarray, u: np.ndarray, move: np.ndarray) -> np.ndarray:
+        standing = tolerance_array(f[..., 0] + self._z0, self.task._standing)
         upright = (1.0 + np.cos(f[..., 1])) / 2.0
-        return (3.0 * standing + upright) / 4.0
+        stand = (3.0 * standing + upright) / 4.0
+        return stand * (5.0 * move + 1.0) / 6.0 * small_control_array(u)
 
     def fallen(self, f: np.ndarray) -> np.ndarray:
         return (f[..., 0] + self._z0 < FALL_HEIGHT) | (np.abs(f[..., 1]) > FALL_PITCH)
 
     def reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        move = tolerance_array(f[..., 2], self._move)
-        base = self._stand(f) * (5.0 * move + 1.0) / 6.0 * small_control_array(u)
-        return base + np.where(self.fallen(f), FALL_PENALTY, 0.0)
+        move = tolerance_array(f[..., 2], self.task._move)
+        return self._walk(f, u, move) + np.where(self.fallen(f), FALL_PENALTY, 0.0)
 
     def planning_reward(self, f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        move = _linear_up_to(f[..., 2], self._move.lower)
-        return self._stand(f) * (5.0 * move + 1.0) / 6.0 * small_control_array(u)
+        return self._walk(f, u, _linear_up_to(f[..., 2], self.task._move.lower))
 
 
 #: The objective of each task class: one row per task family.
@@ -390,6 +332,7 @@ def objective_for(model: mujoco.MjModel, task: Task) -> Objective:
 
 
 # --- derivatives of the reward in feature space ----------------------------------------------
+@functools.cache
 def _stencil(d: int) -> np.ndarray:
     """Unit offsets of the central finite-difference gradient and Hessian in ``d`` dimensions:
     the centre, then ``+e_i, -e_i`` for each i, then ``(+-e_i +-e_j)`` for each pair i < j."""
@@ -401,9 +344,6 @@ def _stencil(d: int) -> np.ndarray:
         for j in range(i + 1, d):
             rows += [eye[i] + eye[j], eye[i] - eye[j], -eye[i] + eye[j], -eye[i] - eye[j]]
     return np.array(rows)
-
-
-_STENCILS: dict[int, np.ndarray] = {}
 
 
 def reward_derivatives(
@@ -424,11 +364,8 @@ def reward_derivatives(
     k = f.shape[1]
     z = np.concatenate((f, u), axis=1)
     t, d = z.shape
-    stencil = _STENCILS.get(d)
-    if stencil is None:
-        stencil = _STENCILS[d] = _stencil(d)
     h = step * (1.0 + np.abs(z))  # (T, d)
-    points = z[None] + stencil[:, None, :] * h[None]  # (P, T, d)
+    points = z[None] + _stencil(d)[:, None, :] * h[None]  # (P, T, d)
     values = reward(points[..., :k], points[..., k:])  # (P, T)
     r0 = values[0]
     plus, minus = values[1 : 1 + 2 * d : 2], values[2 : 2 + 2 * d : 2]  # (d, T)

@@ -24,18 +24,15 @@ Jacobians of a step say little about the next one, and iLQG, measured, does wors
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
-from ddpg_envs.mujoco import mujoco
 from ddpg_envs.planning.objectives import Objective
-from ddpg_envs.planning.simulation import Simulation
+from ddpg_envs.planning.simulation import Planner, Simulation
 
 INTERPOLATIONS = ("zero", "linear")
 
 
-class SamplingPlanner:
+class SamplingPlanner(Planner):
     """Predictive sampling; see the module docstring.
 
     Args:
@@ -67,10 +64,7 @@ class SamplingPlanner:
         warmup_iterations: int = 10,
         seed: int = 0,
     ) -> None:
-        if horizon < 2:
-            raise ValueError(
-                f"SamplingPlanner: horizon must be at least 2 control steps, got {horizon}"
-            )
+        super().__init__(simulation, objective, horizon, iterations, warmup_iterations)
         if n_samples < 2:
             raise ValueError(f"SamplingPlanner: n_samples must be at least 2, got {n_samples}")
         if not 2 <= n_knots <= horizon:
@@ -84,78 +78,50 @@ class SamplingPlanner:
                 f"SamplingPlanner: interpolation must be one of {INTERPOLATIONS}, got "
                 f"{interpolation!r}"
             )
-        if iterations < 1 or warmup_iterations < 1:
-            raise ValueError(
-                "SamplingPlanner: iterations and warmup_iterations must be at least 1, got "
-                f"{iterations} and {warmup_iterations}"
-            )
-        self.sim = simulation
-        self.objective = objective
-        self.horizon = int(horizon)
         self.n_samples = int(n_samples)
-        self.n_knots = int(n_knots)
+        self.plan_length = self.n_knots = int(n_knots)
         self.noise_scale = float(noise_scale)
         self.interpolation = interpolation
-        self.iterations = int(iterations)
-        self.warmup_iterations = int(warmup_iterations)
         self.seed = seed
-        self.nu = simulation.model.nu
         self._half_range = (simulation.ctrl_high - simulation.ctrl_low) / 2.0
         # Knot times in control steps; the controls of step t are the spline at time t.
-        self._knot_times = np.linspace(0.0, self.horizon - 1, self.n_knots)
+        knot_times = np.linspace(0.0, self.horizon - 1, self.n_knots)
         self._weights = _interpolation_matrix(
-            self._knot_times, np.arange(self.horizon, dtype=float), interpolation
+            knot_times, np.arange(self.horizon, dtype=float), interpolation
         )
-        self._shift_weights = _interpolation_matrix(
-            self._knot_times, self._knot_times + 1.0, interpolation
-        )
-        self._scratch = mujoco.MjData(simulation.model)
+        self._shift_weights = _interpolation_matrix(knot_times, knot_times + 1.0, interpolation)
         self.reset()
 
     def reset(self, seed: int | None = None) -> None:
-        """Forgets the plan: the next :meth:`act` starts a new episode.
+        """Forgets the plan (:attr:`plan`, the spline's knots): the next :meth:`act` starts a
+        new episode.
 
         Args:
             seed: the episode's seed; the noise stream is ``default_rng([self.seed, seed])``,
                 so an episode replays exactly. ``None`` continues the current stream.
         """
-        self.knots: np.ndarray | None = None
+        super().reset()
         if seed is not None or not hasattr(self, "_rng"):
             self._rng = np.random.default_rng([self.seed, 0 if seed is None else seed])
-        self.last_plan_seconds = 0.0  # wall-clock time of the last act()
-        self.last_plan_cpu_seconds = 0.0  # and the process's CPU time in it
-        self.last_return = float("nan")
 
-    def act(self, data: mujoco.MjData) -> np.ndarray:
-        """Plans from the state in ``data`` (the env's) and returns the plan's first action."""
-        start, cpu_start = time.perf_counter(), time.process_time()
-        state0 = self.sim.get_state(data)
-        self.objective.bind(data)
-        if self.knots is None:
-            self.knots = np.zeros((self.n_knots, self.nu))
-            rounds = self.warmup_iterations
-        else:
-            self.knots = self._shift_weights @ self.knots
-            rounds = self.iterations
-        for _ in range(rounds):
-            self._round(state0)
-        self.last_plan_seconds = time.perf_counter() - start
-        self.last_plan_cpu_seconds = time.process_time() - cpu_start
-        return np.clip(self._weights[0] @ self.knots, self.sim.ctrl_low, self.sim.ctrl_high)
+    def _shift(self, plan: np.ndarray) -> np.ndarray:
+        return self._shift_weights @ plan
 
-    def _round(self, state0: np.ndarray) -> None:
+    def _first_action(self) -> np.ndarray:
+        return np.clip(self._weights[0] @ self.plan, self.sim.ctrl_low, self.sim.ctrl_high)
+
+    def _iterate(self, state0: np.ndarray) -> None:
+        knots = self.plan
         noise = self._rng.standard_normal((self.n_samples - 1, self.n_knots, self.nu))
         candidates = np.concatenate(
-            (self.knots[None], self.knots[None] + self.noise_scale * self._half_range * noise)
+            (knots[None], knots[None] + self.noise_scale * self._half_range * noise)
         )
         candidates = np.clip(candidates, self.sim.ctrl_low, self.sim.ctrl_high)
         controls = np.einsum("tk,skm->stm", self._weights, candidates)
         initial = np.broadcast_to(state0, (self.n_samples, state0.size))
         states = self.sim.rollout(np.ascontiguousarray(initial), controls)
         returns = self.returns(states, controls)
-        best = int(np.argmax(returns))
-        self.knots = candidates[best]
-        self.last_return = float(returns[best])
+        self.plan = candidates[int(np.argmax(returns))]
 
     def returns(self, states: np.ndarray, controls: np.ndarray) -> np.ndarray:
         """Each candidate's summed exact reward up to and including the step that ends it."""

@@ -1,5 +1,5 @@
-"""The planners' copies of an env's simulator: rollouts of the true model, and the model that
-finite-difference Jacobians are taken on.
+"""The planners' copies of an env's simulator (rollouts of the true model, and the model that
+finite-difference Jacobians are taken on), and the receding-horizon loop both planners share.
 
 The planner never touches the env's own ``MjModel`` or ``MjData``: it copies the model once and
 reads the env's state (``mjSTATE_FULLPHYSICS``: time, positions, velocities, activations and
@@ -9,6 +9,7 @@ mocap poses, so a reacher's target comes with it) at every control step.
 from __future__ import annotations
 
 import copy
+import time
 
 import numpy as np
 from mujoco import rollout as mj_rollout
@@ -66,9 +67,6 @@ class Simulation:
         mujoco.mj_getState(self.model, data, state, STATE_SPEC)
         return state
 
-    def set_state(self, data: mujoco.MjData, state: np.ndarray, model=None) -> None:
-        mujoco.mj_setState(self.model if model is None else model, data, state, STATE_SPEC)
-
     def rollout(
         self, initial_states: np.ndarray, controls: np.ndarray, every_substep: bool = False
     ) -> np.ndarray:
@@ -85,13 +83,10 @@ class Simulation:
         """
         if self._pool is None:
             raise RuntimeError("Simulation.rollout called after close()")
-        controls = np.repeat(controls, self.n_substeps, axis=1) if self.n_substeps > 1 else controls
-        states, _ = self._pool.rollout(
-            self.model, self._pool_data, initial_states, np.ascontiguousarray(controls)
-        )
-        if every_substep or self.n_substeps == 1:
-            return states
-        return states[:, self.n_substeps - 1 :: self.n_substeps]
+        n_sub = self.n_substeps
+        controls = np.ascontiguousarray(np.repeat(controls, n_sub, axis=1))
+        states, _ = self._pool.rollout(self.model, self._pool_data, initial_states, controls)
+        return states if every_substep else states[:, n_sub - 1 :: n_sub]
 
     def step_jacobians(
         self, substep_states: np.ndarray, control: np.ndarray, a: np.ndarray, b: np.ndarray
@@ -108,10 +103,6 @@ class Simulation:
         """
         model, data = self.derivative_model, self.derivative_data
         data.ctrl[:] = control
-        if self.n_substeps == 1:
-            mujoco.mj_setState(model, data, substep_states[0], STATE_SPEC)
-            mujoco.mjd_transitionFD(model, data, 1e-6, False, a, b, None, None)
-            return
         a_s, b_s = np.empty_like(a), np.empty_like(b)
         for s in range(self.n_substeps):
             mujoco.mj_setState(model, data, substep_states[s], STATE_SPEC)
@@ -121,3 +112,63 @@ class Simulation:
             else:
                 b[:] = a_s @ b + b_s
                 a[:] = a_s @ a
+
+
+class Planner:
+    """What both planners share: validation, the warm-started MPC step and its timing.
+
+    A subclass sets ``plan_length`` and plans :attr:`plan`, ``(plan_length, nu)``, which
+    ``_shift(plan)`` moves on by one control step, ``_iterate(state0)`` improves and
+    ``_first_action()`` reads the action to take from.
+    """
+
+    def __init__(
+        self,
+        simulation: Simulation,
+        objective,
+        horizon: int,
+        iterations: int,
+        warmup_iterations: int,
+    ) -> None:
+        name = type(self).__name__
+        if horizon < 2:
+            raise ValueError(f"{name}: horizon must be at least 2 control steps, got {horizon}")
+        if iterations < 1 or warmup_iterations < 1:
+            raise ValueError(
+                f"{name}: iterations and warmup_iterations must be at least 1, got "
+                f"{iterations} and {warmup_iterations}"
+            )
+        self.sim = simulation
+        self.objective = objective
+        self.horizon = int(horizon)
+        self.iterations = int(iterations)
+        self.warmup_iterations = int(warmup_iterations)
+        self.nu = simulation.model.nu
+        self._scratch = mujoco.MjData(simulation.model)
+
+    def reset(self, seed: int | None = None) -> None:
+        """Forgets the plan: the next :meth:`act` starts a new episode."""
+        self.plan: np.ndarray | None = None
+        self.last_plan_seconds = 0.0  # wall-clock time of the last act()
+        self.last_plan_cpu_seconds = 0.0  # and the process's CPU time in it
+
+    def act(self, data: mujoco.MjData) -> np.ndarray:
+        """Plans from the state in ``data`` (the env's) and returns the plan's first action.
+
+        A new episode plans from zeros with ``warmup_iterations``; a later step starts from the
+        previous plan shifted by one control step, with ``iterations``.
+        """
+        start, cpu_start = time.perf_counter(), time.process_time()
+        state0 = self.sim.get_state(data)
+        self.objective.bind(data)
+        if self.plan is None:
+            self.plan = np.zeros((self.plan_length, self.nu))
+            iterations = self.warmup_iterations
+        else:
+            self.plan = self._shift(self.plan)
+            iterations = self.iterations
+        for _ in range(iterations):
+            self._iterate(state0)
+        self.last_plan_seconds = time.perf_counter() - start
+        self.last_plan_cpu_seconds = time.process_time() - cpu_start
+        return self._first_action()
