@@ -116,6 +116,19 @@ def spec_for(env_id: str) -> PlannerSpec:
         ) from None
 
 
+def settings_for(spec: PlannerSpec, overrides: Mapping[str, Any]) -> tuple[str, float, dict]:
+    """The planner, horizon (seconds) and other knobs of ``spec`` with ``overrides`` applied.
+
+    The table's knobs belong to its planner: ``overrides={"planner": ...}`` naming another one
+    starts from that planner's own defaults.
+    """
+    kwargs = dict(overrides)
+    planner = kwargs.pop("planner", spec.planner)
+    if planner == spec.planner:
+        kwargs = {**spec.kwargs, **kwargs}
+    return planner, float(kwargs.pop("horizon", spec.horizon)), kwargs
+
+
 def make_planner(env: gym.Env, nthread: int = 0, **overrides: Any):
     """The reference planner of ``env`` (made with ``gym.make`` from a planned id).
 
@@ -135,13 +148,9 @@ def make_planner(env: gym.Env, nthread: int = 0, **overrides: Any):
         raise TypeError(f"make_planner needs a MuJoCo env of ddpg_envs, got {type(base).__name__}")
     if env.spec is None:
         raise ValueError("make_planner needs an env made with gym.make(id) (it has no spec)")
-    spec = spec_for(env.spec.id)
-    planner = overrides.pop("planner", spec.planner)
+    planner, horizon_s, kwargs = settings_for(spec_for(env.spec.id), overrides)
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {sorted(PLANNERS)}, got {planner!r}")
-    # The table's knobs belong to its planner; another planner starts from its own defaults.
-    kwargs = {**spec.kwargs, **overrides} if planner == spec.planner else dict(overrides)
-    horizon_s = float(kwargs.pop("horizon", spec.horizon))
     simulation = Simulation(base.physics.model, base.n_substeps, nthread=nthread)
     steps = round(horizon_s / simulation.control_timestep)
     objective = objective_for(simulation.model, base.task)

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import datetime
 import json
 import os
 import platform
+from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -36,6 +38,11 @@ def machine() -> str:
     )
 
 
+def date() -> str:
+    """Now, in UTC, to the second (ISO 8601)."""
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
 def load_scores(path: Path, schema: int, redo: str) -> dict[str, Any]:
     """A stored scores file (``{"schema": ..., "scores": {...}}``), or an empty one where
     ``path`` does not exist; a file of another schema is refused, naming ``redo``, what makes
@@ -48,3 +55,15 @@ def load_scores(path: Path, schema: int, redo: str) -> dict[str, Any]:
             f"{path}: schema {stored.get('schema')!r} is not {schema}; delete the file and {redo}"
         )
     return stored
+
+
+def write_scores(path: Path, stored: dict[str, Any], order: Sequence[str]) -> None:
+    """Writes ``stored`` to ``path``, its ids in the order of ``order`` (any others after them,
+    by name), through a temporary file: never a half-written file."""
+    rank = {env_id: i for i, env_id in enumerate(order)}
+    stored["scores"] = dict(
+        sorted(stored["scores"].items(), key=lambda kv: (rank.get(kv[0], len(rank)), kv[0]))
+    )
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(stored, indent=1) + "\n")
+    tmp.replace(path)

@@ -18,8 +18,6 @@ lacks or that its runs build with other ``env_kwargs``.
 
 from __future__ import annotations
 
-import datetime
-import json
 import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -29,7 +27,7 @@ import gymnasium as gym
 import numpy as np
 
 from ddpg_envs import registry
-from ddpg_envs.planning.provenance import load_scores, machine, versions
+from ddpg_envs.planning.provenance import date, load_scores, machine, versions, write_scores
 
 RANDOM_SCORES_FILE = Path(__file__).with_name("random_scores.json")
 SCHEMA_VERSION = 1
@@ -136,7 +134,6 @@ def measure(
     ids = list(ids)
     simulators = {env_id: registry.entry(env_id).simulator for env_id in ids}  # unknown fail first
     stored = _load(output)
-    order = {env_id: i for i, env_id in enumerate(scorable_ids())}
     for env_id in ids:
         start = time.perf_counter()
         returns = random_policy_returns(env_id, episodes, seed)
@@ -150,15 +147,10 @@ def measure(
             "command": command,
             "versions": versions(*(("pybullet",) if simulators[env_id] == "bullet" else ())),
             "machine": machine(),
-            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "date": date(),
         }
         stored["scores"][env_id] = {key: entry[key] for key in ENTRY_KEYS}
-        stored["scores"] = dict(
-            sorted(stored["scores"].items(), key=lambda kv: (order.get(kv[0], len(order)), kv[0]))
-        )
-        tmp = output.with_suffix(".tmp")
-        tmp.write_text(json.dumps(stored, indent=1) + "\n")
-        tmp.replace(output)  # never a half-written file
+        write_scores(output, stored, scorable_ids())
         log(
             f"{env_id}: random mean {entry['mean']:.2f} +- {entry['sem']:.2f} (sem) over "
             f"{episodes} episodes in {entry['seconds']:.0f} s"

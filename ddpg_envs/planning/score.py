@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import argparse
 import ast
-import datetime
-import json
 import shlex
 import sys
 import time
@@ -31,8 +29,14 @@ import numpy as np
 import ddpg_envs
 from ddpg_envs import registry
 from ddpg_envs.planning import random_policy
-from ddpg_envs.planning.config import PLANNER_TABLE, TABLE1_IDS, make_planner, spec_for
-from ddpg_envs.planning.provenance import load_scores, machine, versions
+from ddpg_envs.planning.config import (
+    PLANNER_TABLE,
+    TABLE1_IDS,
+    make_planner,
+    settings_for,
+    spec_for,
+)
+from ddpg_envs.planning.provenance import date, load_scores, machine, versions, write_scores
 from ddpg_envs.planning.random_policy import random_scores
 
 SCORES_FILE = Path(__file__).with_name("reference_scores.json")
@@ -85,17 +89,6 @@ def _load(path: Path) -> dict[str, Any]:
     return load_scores(path, SCHEMA_VERSION, "score every id again")
 
 
-def _write(path: Path, stored: dict[str, Any]) -> None:
-    stored["scores"] = dict(sorted(stored["scores"].items(), key=lambda kv: _order(kv[0])))
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(stored, indent=1) + "\n")
-    tmp.replace(path)  # never a half-written file
-
-
-def _order(env_id: str) -> tuple[int, str]:
-    return (TABLE1_IDS.index(env_id) if env_id in TABLE1_IDS else len(TABLE1_IDS), env_id)
-
-
 def score(
     ids: list[str],
     episodes: int,
@@ -116,16 +109,12 @@ def score(
     versions_, machine_ = versions(), machine()
     for env_id in ids:
         spec = spec_for(env_id)
-        env = (
-            gym.make(env_id) if max_steps is None else gym.make(env_id, max_episode_steps=max_steps)
-        )
+        env = gym.make(env_id, max_episode_steps=max_steps)  # None: the registered length
         planner = make_planner(env, nthread=threads, **overrides)
-        same_planner = overrides.get("planner", spec.planner) == spec.planner
-        settings = {**spec.kwargs, **overrides} if same_planner else dict(overrides)
-        settings.pop("planner", None)
+        _, horizon_s, settings = settings_for(spec, overrides)
         entry: dict[str, Any] = {
             "planner": planner.name,
-            "horizon_s": float(settings.pop("horizon", spec.horizon)),
+            "horizon_s": horizon_s,
             "horizon_steps": planner.horizon,
             "settings": settings,
             "why": spec.why,
@@ -154,10 +143,10 @@ def score(
                 plan_cpu_ms_per_step=float(np.mean(cpu_ms)),
                 cpu_s=time.process_time() - cpu_start,
                 complete=len(returns) == episodes,
-                date=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                date=date(),
             )
             stored["scores"][env_id] = {key: entry[key] for key in ENTRY_KEYS}
-            _write(output, stored)
+            write_scores(output, stored, TABLE1_IDS)
             log(
                 f"{env_id} seed {seed}: return {total:.1f} in {steps} steps, "
                 f"{np.mean(seconds) * 1e3:.1f} ms/step planning"
@@ -308,44 +297,43 @@ def main(argv: list[str] | None = None) -> int:
             )
         return 0
 
+    if args.episodes < 1:
+        parser.error(f"--episodes must be at least 1, got {args.episodes}")
     if args.command == "random":
         known = random_policy.scorable_ids()
         unknown = [i for i in args.ids if i not in known]
         if unknown:
             parser.error(f"not ddpg_envs ids: {unknown}; known ids: {known}")
-        if args.episodes < 1:
-            parser.error(f"--episodes must be at least 1, got {args.episodes}")
-        gym.register_envs(ddpg_envs)
-        start = time.perf_counter()
-        random_policy.measure(args.ids, args.episodes, args.seed, args.output, command)
-        print(f"wrote {args.output} in {(time.perf_counter() - start) / 60.0:.1f} min")
-        return 0
-
-    unknown = [i for i in args.ids if i not in PLANNER_TABLE]
-    if unknown:
-        parser.error(f"no reference planner for {unknown}; planned ids: {sorted(PLANNER_TABLE)}")
-    if args.episodes < 1:
-        parser.error(f"--episodes must be at least 1, got {args.episodes}")
-    if args.threads < 0:
-        parser.error(f"--threads must be non-negative, got {args.threads}")
-    overrides = {}
-    for item in args.set:
-        knob, sep, value = item.partition("=")
-        if not sep or not knob:
-            parser.error(f"--set takes KNOB=VALUE, got {item!r}")
-        try:
-            overrides[knob] = ast.literal_eval(value)
-        except (ValueError, SyntaxError):
-            parser.error(f"--set {knob}: {value!r} is not a Python literal (quote strings)")
-    if args.max_steps is not None and args.max_steps < 1:
-        parser.error(f"--max-steps must be at least 1, got {args.max_steps}")
-    if (overrides or args.max_steps) and args.output.resolve() == SCORES_FILE.resolve():
-        parser.error(
-            "--set and --max-steps change what is measured; write to another file with --output "
-            "(the packaged file holds the reference planner's full episodes only)"
-        )
+    else:
+        unknown = [i for i in args.ids if i not in PLANNER_TABLE]
+        if unknown:
+            planned = sorted(PLANNER_TABLE)
+            parser.error(f"no reference planner for {unknown}; planned ids: {planned}")
+        if args.threads < 0:
+            parser.error(f"--threads must be non-negative, got {args.threads}")
+        overrides = {}
+        for item in args.set:
+            knob, sep, value = item.partition("=")
+            if not sep or not knob:
+                parser.error(f"--set takes KNOB=VALUE, got {item!r}")
+            try:
+                overrides[knob] = ast.literal_eval(value)
+            except (ValueError, SyntaxError):
+                parser.error(f"--set {knob}: {value!r} is not a Python literal (quote strings)")
+        if args.max_steps is not None and args.max_steps < 1:
+            parser.error(f"--max-steps must be at least 1, got {args.max_steps}")
+        if (overrides or args.max_steps) and args.output.resolve() == SCORES_FILE.resolve():
+            parser.error(
+                "--set and --max-steps change what is measured; write to another file with "
+                "--output (the packaged file holds the reference planner's full episodes only)"
+            )
     gym.register_envs(ddpg_envs)
     start = time.perf_counter()
-    score(args.ids, args.episodes, args.output, args.threads, command, overrides, args.max_steps)
+    if args.command == "random":
+        random_policy.measure(args.ids, args.episodes, args.seed, args.output, command)
+    else:
+        score(
+            args.ids, args.episodes, args.output, args.threads, command, overrides, args.max_steps
+        )
     print(f"wrote {args.output} in {(time.perf_counter() - start) / 60.0:.1f} min")
     return 0
