@@ -72,6 +72,11 @@ CAMERA_NEAR, CAMERA_FAR = 0.05, 5.0
 DEFAULT_RENDER_SIZE = 64
 
 
+def _task_attribute(name: str, doc: str | None = None) -> property:
+    """A read-only attribute of the env that is its task's attribute ``name``."""
+    return property(lambda env: getattr(env.task, name), doc=doc)
+
+
 class JengaEnv(gym.Env):
     """Touch the target Jenga block with the Panda's gripper without disturbing the other two.
 
@@ -221,6 +226,8 @@ class JengaEnv(gym.Env):
                 f"{type(self).__name__}: control_mode must be one of {CONTROL_MODES}, "
                 f"got {control_mode!r}"
             )
+        if not time_step > 0:
+            raise ValueError(f"{type(self).__name__}: time_step must be > 0, got {time_step!r}")
         if not (isinstance(n_substeps, int | np.integer) and n_substeps >= 1):
             raise ValueError(
                 f"{type(self).__name__}: n_substeps must be an int >= 1, got {n_substeps!r}"
@@ -249,11 +256,6 @@ class JengaEnv(gym.Env):
             )
         self.camera = {**DEFAULT_CAMERA, **(camera or {})}
         self.mark_target = (target == "random") if mark_target is None else bool(mark_target)
-        if not time_step > 0 or int(n_substeps) < 1:
-            raise ValueError(
-                f"{type(self).__name__}: time_step must be > 0 and n_substeps >= 1, got "
-                f"time_step={time_step!r}, n_substeps={n_substeps!r}"
-            )
         self.n_substeps = int(n_substeps)
         self.joint_noise = float(joint_noise)
         self.render_mode = render_mode
@@ -314,23 +316,14 @@ class JengaEnv(gym.Env):
         gymnasium's ``MujocoEnv.dt``."""
         return self.control_dt
 
-    @property
-    def target(self) -> str:
-        """The ``target`` argument: a block's name, or ``"random"``."""
-        return self.task.target
-
-    @property
-    def target_in_obs(self) -> bool:
-        return self.task.target_in_obs
+    target = _task_attribute("target", 'The ``target`` argument: a block\'s name, or ``"random"``.')
+    target_in_obs = _task_attribute("target_in_obs")
+    target_name = _task_attribute("target_name", "This episode's target block's name.")
 
     @property
     def target_block(self) -> int:
         """The Bullet body id of this episode's target block."""
         return self.scene.blocks[self.task.target_index]
-
-    @property
-    def target_name(self) -> str:
-        return self.task.target_name
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -410,20 +403,18 @@ class JengaEnv(gym.Env):
     def _snapshot(self) -> dict[str, Any]:
         """The dynamic state: enough to continue the episode in a rebuilt world."""
         return {
-            "bodies": self.scene.snapshot(),
+            "scene": self.scene.snapshot(),
             "joints": self.robot.snapshot(),
-            "start": self.scene.start.copy(),
-            **self.task.snapshot(),
+            "task": self.task.snapshot(),
             "rng": None if self._np_random is None else self._np_random.bit_generator.state,
             "last_obs": None if self._last_obs is None else self._copy_obs(self._last_obs),
             "last_reward": self._last_reward,
         }
 
     def _restore(self, snap: dict[str, Any]) -> None:
-        self.scene.restore(snap["bodies"])
+        self.scene.restore(snap["scene"])
         self.robot.restore(snap["joints"])
-        self.scene.start = snap["start"]
-        self.task.restore(snap)
+        self.task.restore(snap["task"])
         if snap["rng"] is not None:
             rng = np.random.Generator(np.random.PCG64())
             rng.bit_generator.state = snap["rng"]
@@ -497,18 +488,9 @@ class JengaPlaceEnv(JengaEnv):
     def _make_task(self, target: str, target_in_obs: bool | None) -> PlaceTask:
         return PlaceTask(target, target_in_obs, owner=type(self).__name__, **self._place_kwargs)
 
-    @property
-    def reward_type(self) -> str:
-        return self.task.reward_type
-
-    @property
-    def distance_threshold(self) -> float:
-        return self.task.distance_threshold
-
-    @property
-    def goal(self) -> np.ndarray:
-        """This episode's goal place, (x, y) on the table in m."""
-        return self.task.goal
+    reward_type = _task_attribute("reward_type")
+    distance_threshold = _task_attribute("distance_threshold")
+    goal = _task_attribute("goal", "This episode's goal place, (x, y) on the table in m.")
 
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray | float:
         return self.task.compute_reward(achieved_goal, desired_goal, info)

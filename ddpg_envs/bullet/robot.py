@@ -83,10 +83,8 @@ class Panda:
             the sum is clipped to the effort limits).
         ee_step: end-effector displacement at action 1 in ``ee_delta`` mode, m per env step.
         cap_joint_velocity: cap every joint's speed at the largest URDF velocity limit
-            (2.61 rad/s; Bullet's cap is per body, not per joint). Uncapped, full torque spins the
-            light wrist to Bullet's default cap of 100 rad/s, where the joint limits give way:
-            joint 7 then ends 0.25 rad past its stop and stays there. The real arm's controller
-            never exceeds its velocity limits either.
+            (2.61 rad/s; why: the module docstring). The real arm's controller never exceeds its
+            velocity limits either.
         visuals: ``"full"``, ``"coarse"`` or ``"none"`` visual meshes, see
             :func:`~ddpg_envs.bullet.sim.urdf_variant`.
     """
@@ -102,10 +100,6 @@ class Panda:
         cap_joint_velocity: bool = True,
         visuals: str = "full",
     ) -> None:
-        if control_mode not in CONTROL_MODES:
-            raise ValueError(
-                f"Panda: control_mode must be one of {CONTROL_MODES}, got {control_mode!r}"
-            )
         if not torque_scale > 0:
             raise ValueError(f"Panda: torque_scale must be positive, got {torque_scale}")
         if not ee_step > 0:
@@ -129,8 +123,7 @@ class Panda:
                 self.body, -1, maxJointVelocity=float(self.max_velocity.max()), physicsClientId=c
             )
         self._joints = list(ARM_JOINTS)
-        self._n_movable = len(ARM_JOINTS) + len(FINGER_JOINTS)
-        self._zeros_movable = [0.0] * self._n_movable
+        self._zeros_movable = [0.0] * (len(ARM_JOINTS) + len(FINGER_JOINTS))
         self._finger_q = [FINGER_OPENING] * len(FINGER_JOINTS)
         self.action_dim = 3 if control_mode == "ee_delta" else len(ARM_JOINTS)
 
@@ -242,7 +235,3 @@ class Panda:
         """Whether the hand or a finger is in contact with ``body`` (Bullet's contact points)."""
         contacts = p.getContactPoints(self.body, body, physicsClientId=self.sim.client)
         return any(cp[3] in GRIPPER_LINKS for cp in contacts)
-
-    def touches(self, body: int) -> bool:
-        """Whether any link of the arm is in contact with ``body``."""
-        return bool(p.getContactPoints(self.body, body, physicsClientId=self.sim.client))

@@ -38,6 +38,8 @@ BLOCK_NOISE = 0.01  # m, uniform, on each block's start x and y
 BLOCK_SPACING = 0.1  # m between block centres
 ROW_CENTER = (-0.1, 0.0)  # the middle block, 0.55 m in front of the arm's base
 
+Positions = list[tuple[float, float, float]]  # the blocks' centres, as JengaScene.read gives them
+
 
 class JengaScene:
     """The plane, the table and the three blocks, their start poses and their state.
@@ -73,8 +75,8 @@ class JengaScene:
         self.sim = sim
         self.block_noise = float(block_noise)
         c = sim.client
-        self.plane = sim.load_urdf(PLANE_URDF, visuals=visuals)
-        self.table = sim.load_urdf(TABLE_URDF, visuals=visuals, useFixedBase=True)
+        sim.load_urdf(PLANE_URDF, visuals=visuals)
+        sim.load_urdf(TABLE_URDF, visuals=visuals, useFixedBase=True)
         self.nominal = np.array(
             [
                 [row_center[0], row_center[1] + TARGET_SIDE[name] * block_spacing, BLOCK_REST_Z]
@@ -89,7 +91,7 @@ class JengaScene:
             )
             for pos in self.nominal
         )
-        self.start = self.nominal.copy()
+        self._start = self.nominal.tolist()
         self._client = c
         # Each block's own colour, to restore when another block becomes the marked target.
         self._colors = [
@@ -114,7 +116,7 @@ class JengaScene:
         start = self.nominal.copy()
         if self.block_noise > 0:
             start[:, :2] += rng.uniform(-self.block_noise, self.block_noise, size=(3, 2))
-        self.start = start
+        self._start = start.tolist()
         for body, pos in zip(self.blocks, start, strict=True):
             p.resetBasePositionAndOrientation(
                 body, pos.tolist(), UPRIGHT, physicsClientId=self._client
@@ -123,7 +125,7 @@ class JengaScene:
                 body, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), physicsClientId=self._client
             )
 
-    def read(self) -> tuple[list[tuple[float, float, float]], list[float]]:
+    def read(self) -> tuple[Positions, list[float]]:
         """The blocks' positions, and their flat observation (position, linear and angular
         velocity per block, 27 floats).
 
@@ -142,7 +144,7 @@ class JengaScene:
             flat += ang
         return positions, flat
 
-    def displacements(self, positions: list[tuple[float, float, float]]) -> list[float]:
+    def displacements(self, positions: Positions) -> list[float]:
         """Per block, the distance of its centre from its start position, m."""
         return [math.dist(pos, start) for pos, start in zip(positions, self._start, strict=True)]
 
@@ -151,28 +153,25 @@ class JengaScene:
         """(3, 3) start positions of this episode's blocks."""
         return np.array(self._start)
 
-    @start.setter
-    def start(self, value: np.ndarray) -> None:
-        self._start = [tuple(float(x) for x in row) for row in np.asarray(value)]
-
-    def snapshot(self) -> list[tuple[tuple[float, ...], ...]]:
-        """Every block's position, orientation, linear and angular velocity, for
-        :meth:`restore` in a rebuilt world."""
+    def snapshot(self) -> tuple[list, list]:
+        """Every block's position, orientation, linear and angular velocity, and the start
+        positions, for :meth:`restore` in a rebuilt world."""
         c = self._client
         bodies = []
         for body in self.blocks:
             pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
             lin, ang = p.getBaseVelocity(body, physicsClientId=c)
             bodies.append((pos, orn, lin, ang))
-        return bodies
+        return bodies, self._start
 
-    def restore(self, bodies: list[tuple[tuple[float, ...], ...]]) -> None:
+    def restore(self, snapshot: tuple[list, list]) -> None:
         c = self._client
+        bodies, self._start = snapshot
         for body, (pos, orn, lin, ang) in zip(self.blocks, bodies, strict=True):
             p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=c)
             p.resetBaseVelocity(body, lin, ang, physicsClientId=c)
 
     @staticmethod
-    def off_table(positions: list[tuple[float, float, float]]) -> list[int]:
+    def off_table(positions: Positions) -> list[int]:
         """Indices of the blocks that have left the table (fallen below its top)."""
         return [i for i, pos in enumerate(positions) if pos[2] < OFF_TABLE_Z]

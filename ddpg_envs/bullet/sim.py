@@ -99,10 +99,6 @@ class BulletSim:
     """
 
     def __init__(self, time_step: float, n_substeps: int = 1, gravity: float = GRAVITY) -> None:
-        if not time_step > 0:
-            raise ValueError(f"BulletSim: time_step must be positive, got {time_step}")
-        if not (isinstance(n_substeps, int) and n_substeps >= 1):
-            raise ValueError(f"BulletSim: n_substeps must be an int >= 1, got {n_substeps!r}")
         self.time_step = float(time_step)
         self.n_substeps = n_substeps
         self.gravity = float(gravity)
@@ -163,6 +159,3 @@ class BulletSim:
     # A copy gets its own fresh connection; it never shares (or later disconnects) this one.
     def __reduce__(self):
         return (type(self), (self.time_step, self.n_substeps, self.gravity))
-
-    def __deepcopy__(self, memo: dict) -> BulletSim:
-        return type(self)(self.time_step, self.n_substeps, self.gravity)

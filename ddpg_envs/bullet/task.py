@@ -18,7 +18,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ddpg_envs.bullet.robot import Panda
-from ddpg_envs.bullet.scene import TARGETS, JengaScene
+from ddpg_envs.bullet.scene import TARGETS, JengaScene, Positions
 from ddpg_envs.core.spaces import observation_box
 
 # An observation vector longer than this (Euclidean norm over m, m/s, rad/s) means the solver blew
@@ -34,16 +34,13 @@ BLOCK_OBS = 9  # position, linear velocity, angular velocity
 BASE_OBS = 3 * BLOCK_OBS + 7 + 14  # blocks, ee position + quaternion, joint angles + velocities
 ONE_HOT = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 TARGET_CHOICES = (*TARGETS, "random")
-#: Success's bound on every other block's displacement (its centre's distance from its start):
-#: 1 cm, a third of a block's thickness and the half-width of the start positions' jitter
-#: (``BLOCK_NOISE``). A block left alone settles by under 1 mm; one that tips over moves its
-#: centre by more than 5 cm (from 0.075 m above the table to 0.025 m or less, and sideways).
+#: Success's bound on every other block's displacement (its centre's distance from its start);
+#: why 1 cm: ``JengaEnv``'s Success. A block that tips over drops its centre from 0.075 m above
+#: the table to 0.025 m or less.
 UNDISTURBED_DISPLACEMENT = 0.01  # m
 GOAL_REGION = ((-0.25, 0.05), (-0.25, 0.25))  # x and y ranges of the goal on the table, m
 DISTANCE_THRESHOLD = 0.05  # m, success radius, as gymnasium-robotics' Fetch tasks
 REWARD_TYPES = ("sparse", "dense")
-
-Positions = list[tuple[float, float, float]]
 
 
 def touch_success(touched: bool, displacements: Sequence[float], target: int) -> bool:
@@ -67,10 +64,6 @@ def state_error(obs: Any) -> str | None:
     return f"state norm {math.sqrt(flat @ flat):.3g} exceeds {BLOWUP_LIMIT:g}"
 
 
-def _box(size: int) -> spaces.Box:
-    return observation_box(size, BLOWUP_LIMIT)
-
-
 class TouchTask:
     """Touch the target block without disturbing the other two (``Jenga-v0``, ``JengaTarget-v0``).
 
@@ -80,6 +73,8 @@ class TouchTask:
             target is random".
         owner: the env's name, which error messages start with.
     """
+
+    ends_at_touch = True
 
     def __init__(
         self, target: str = "middle", target_in_obs: bool | None = None, owner: str = "TouchTask"
@@ -97,10 +92,7 @@ class TouchTask:
         return TARGETS[self.target_index]
 
     def observation_space(self) -> spaces.Space:
-        return _box(self._flat_size())
-
-    def _flat_size(self) -> int:
-        return BASE_OBS + (3 if self.target_in_obs else 0)
+        return observation_box(BASE_OBS + (3 if self.target_in_obs else 0), BLOWUP_LIMIT)
 
     # ------------------------------------------------------------------ episode start
     def select_target(self, rng: np.random.Generator, options: Mapping[str, Any] | None) -> None:
@@ -125,11 +117,14 @@ class TouchTask:
         """Draws the episode's goal once the scene is placed; the touch task has none."""
 
     # ------------------------------------------------------------------ every step
-    def _flat_observation(
-        self, robot: Panda, block_flat: list[float]
-    ) -> tuple[np.ndarray, tuple[float, float, float]]:
-        """The flat layout of ``JengaEnv``'s docstring (one numpy conversion of one Python list),
-        and the end-effector position."""
+    def evaluate(
+        self, robot: Panda, scene: JengaScene, positions: Positions, block_flat: list[float]
+    ) -> tuple[Any, float, dict[str, Any]]:
+        """Observation, reward and info of the current state, from the scene's
+        :meth:`~ddpg_envs.bullet.scene.JengaScene.read` (``block_flat`` is extended in place).
+
+        The observation is the flat layout of ``JengaEnv``'s docstring, made by one numpy
+        conversion of one Python list."""
         ee_pos, ee_orn = robot.ee_pose()
         q, qd = robot.joint_state()
         values = block_flat
@@ -137,17 +132,10 @@ class TouchTask:
         values += ee_orn
         values += q
         values += qd
-        if self.target_in_obs:
-            values += ONE_HOT[self.target_index]
-        return np.array(values), ee_pos
-
-    def evaluate(
-        self, robot: Panda, scene: JengaScene, positions: Positions, block_flat: list[float]
-    ) -> tuple[Any, float, dict[str, Any]]:
-        """Observation, reward and info of the current state, from the scene's
-        :meth:`~ddpg_envs.bullet.scene.JengaScene.read` (``block_flat`` is extended in place)."""
-        obs, ee_pos = self._flat_observation(robot, block_flat)
         t = self.target_index
+        if self.target_in_obs:
+            values += ONE_HOT[t]
+        obs = np.array(values)
         d_target = math.dist(ee_pos, positions[t])
         disp = scene.displacements(positions)
         reward = -(d_target + sum(disp) - disp[t])
@@ -163,14 +151,11 @@ class TouchTask:
         }
         return obs, reward, info
 
-    def terminated(self, info: dict[str, Any]) -> bool:
-        """The touch ends the episode, a success or not."""
-        return bool(info["touched"])
-
     def episode_end(self, positions: Positions, info: dict[str, Any]) -> tuple[bool, bool]:
-        """``(terminated, truncated)`` of a step; a block off the table truncates (and says
-        so in ``info``) unless the step terminates anyway."""
-        terminated = self.terminated(info)
+        """``(terminated, truncated)`` of a step: the touch terminates, a success or not (where
+        :attr:`ends_at_touch`); a block off the table truncates (and says so in ``info``) unless
+        the step terminates anyway."""
+        terminated = self.ends_at_touch and bool(info["touched"])
         off = JengaScene.off_table(positions)
         if off and not terminated:
             info["failure"] = "block_off_table"
@@ -180,11 +165,11 @@ class TouchTask:
 
     # ------------------------------------------------------------------ copies and pickles
     def snapshot(self) -> dict[str, Any]:
-        """The episode's state of the task (what ``reset`` drew)."""
-        return {"target_index": self.target_index}
+        """The task's attributes: its arguments and what ``reset`` drew (target, goal)."""
+        return dict(vars(self))
 
     def restore(self, snapshot: Mapping[str, Any]) -> None:
-        self.target_index = snapshot["target_index"]
+        vars(self).update(snapshot)
 
 
 class PlaceTask(TouchTask):
@@ -196,6 +181,8 @@ class PlaceTask(TouchTask):
         reward_type: ``"sparse"`` (``-(d > distance_threshold)``) or ``"dense"`` (``-d``).
         distance_threshold: the success radius, m.
     """
+
+    ends_at_touch = False  # as gymnasium-robotics: neither the goal nor a touch ends the episode
 
     def __init__(
         self,
@@ -219,10 +206,9 @@ class PlaceTask(TouchTask):
         super().__init__(target, target_in_obs, owner)
 
     def observation_space(self) -> spaces.Space:
-        goal = _box(2)
-        return spaces.Dict(
-            {"observation": _box(self._flat_size()), "achieved_goal": goal, "desired_goal": goal}
-        )
+        goal = observation_box(2, BLOWUP_LIMIT)
+        flat = super().observation_space()
+        return spaces.Dict({"observation": flat, "achieved_goal": goal, "desired_goal": goal})
 
     def reset_goal(self, scene: JengaScene, rng: np.random.Generator) -> None:
         start = scene.start[self.target_index, :2]
@@ -249,14 +235,3 @@ class PlaceTask(TouchTask):
         info["is_success"] = float(d <= self.distance_threshold)
         reward = float(self.compute_reward(achieved, self.goal, info))
         return obs, reward, info
-
-    def terminated(self, info: dict[str, Any]) -> bool:
-        """Never: reaching the goal or touching a block does not end the episode."""
-        return False
-
-    def snapshot(self) -> dict[str, Any]:
-        return {**super().snapshot(), "goal": self.goal}
-
-    def restore(self, snapshot: Mapping[str, Any]) -> None:
-        super().restore(snapshot)
-        self.goal = snapshot["goal"]
