@@ -27,6 +27,7 @@ seed's, as in the paper's Table 1 (5 seeds there, at most 2.5M steps).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import matplotlib
@@ -82,8 +83,18 @@ def _num(value: float, digits: int = 3) -> str:
     return "–" if value is None or not np.isfinite(value) else f"{value:.{digits}f}"
 
 
-def _short(env_id: str) -> str:
-    return env_id.removeprefix(f"{registry.NAMESPACE}/")
+def _short(env_id: object) -> str:
+    return str(env_id).removeprefix(f"{registry.NAMESPACE}/")
+
+
+def _extent(cell: pd.DataFrame) -> str:
+    """The seeds of a task and the step they are scored at."""
+    return f"{len(cell)} x {int(cell['step'].min()):,}"
+
+
+def _av_best(cell: pd.DataFrame) -> tuple[str, str]:
+    values = cell["score"].to_numpy(dtype=float)
+    return _num(np.mean(values)), _num(np.max(values))
 
 
 def _episodes(counts: dict[str, int]) -> str:
@@ -92,21 +103,48 @@ def _episodes(counts: dict[str, int]) -> str:
 
 
 def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A Markdown table and the blank line after it."""
     lines = [f"| {' | '.join(header)} |", f"|{'---|' * len(header)}"]
-    lines += [f"| {' | '.join(row)} |" for row in rows]
-    return lines
+    return [*lines, *(f"| {' | '.join(row)} |" for row in rows), ""]
+
+
+def _dict_table(rows: list[dict[str, str]]) -> list[str]:
+    """:func:`_table` of rows given as column -> cell, with the first row's columns."""
+    return _table(list(rows[0]), [list(row.values()) for row in rows])
+
+
+def _per_task(
+    frame: pd.DataFrame, cells: Callable[[str, pd.DataFrame], dict[str, str]]
+) -> list[str]:
+    """A table with one row per (env, algorithm) of ``frame``: the env, the algorithm and the
+    columns that ``cells(env_id, rows)`` returns (column -> cell)."""
+    body = [
+        {"env": _short(env_id), "algorithm": str(algo), **cells(str(env_id), rows)}
+        for (env_id, algo), rows in frame.groupby(["env", "algo"])
+    ]
+    return _dict_table(body)
+
+
+def _images(paths: dict[str, Path], out: Path, alt: str = "") -> list[str]:
+    """Markdown image lines of ``paths`` (env id -> PNG), relative to ``out``, in env order."""
+    return [
+        line
+        for env_id, path in sorted(paths.items())
+        for line in (f"![{_short(env_id)}{alt}]({path.relative_to(out)})", "")
+    ]
 
 
 # Plots -------------------------------------------------------------------------------------
 
 
-def _save_figure(fig: Figure, ax: Axes, path: Path, xlabel: str, ylabel: str, title: str) -> Path:
-    """Labels, grid and legend of a one-axes report figure, saved to ``path`` and closed."""
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
+def _env_png(out_dir: Path, env_id: str, prefix: str = "") -> Path:
+    return out_dir / f"{prefix}{env_id.replace('/', '-')}.png"
+
+
+def _save_figure(fig: Figure, ax: Axes, path: Path, legend_size: int | None = 8) -> Path:
+    """Grid and legend of a one-axes report figure, saved to ``path`` and closed."""
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=legend_size, loc="best")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -131,27 +169,34 @@ def plot_curves(
     evaluations: pd.DataFrame, normalize: Normalizer, out_dir: Path, reps: int
 ) -> dict[str, Path]:
     """One PNG per env: mean evaluation return over seeds with a 95% bootstrap band."""
-    out_dir.mkdir(parents=True, exist_ok=True)
     paths = {}
-    for env_id, env_rows in evaluations.groupby("env"):
+    for env_id, rows in evaluations.groupby("env"):
+        env_id = str(env_id)
         fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
-        _plot_mean_bands(ax, env_rows, "return", sorted(env_rows["algo"].unique()), reps)
+        _plot_mean_bands(ax, rows, "return", sorted(rows["algo"].unique()), reps)
         ax.axhline(normalize.random[env_id], color="gray", ls=":", label="random policy")
-        ax.axhline(
-            normalize.reference[env_id],
-            color="black",
-            ls="--",
-            lw=0.8,
-            label=normalize.label[env_id],
-        )
-        paths[str(env_id)] = _save_figure(
-            fig,
-            ax,
-            out_dir / f"{str(env_id).replace('/', '-')}.png",
-            "environment steps",
-            "evaluation return",
-            _short(str(env_id)),
-        )
+        reference, label = normalize.reference[env_id], normalize.label[env_id]
+        ax.axhline(reference, color="black", ls="--", lw=0.8, label=label)
+        ax.set(xlabel="environment steps", ylabel="evaluation return", title=_short(env_id))
+        paths[env_id] = _save_figure(fig, ax, _env_png(out_dir, env_id))
+    return paths
+
+
+def plot_success_curves(evaluations: pd.DataFrame, out_dir: Path, reps: int) -> dict[str, Path]:
+    """One PNG per env with success data: the mean success rate over seeds with a 95% bootstrap
+    band, each algorithm in the colour of its return curve."""
+    paths = {}
+    for env_id, rows in evaluations.groupby("env"):
+        env_id = str(env_id)
+        known = rows.dropna(subset=["success_rate"])
+        if known.empty:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+        # In the return curves' colour order, which counts the algorithms without success data.
+        _plot_mean_bands(ax, known, "success_rate", sorted(rows["algo"].unique()), reps)
+        ax.set(xlabel="environment steps", ylabel="evaluation success rate", ylim=(-0.02, 1.02))
+        ax.set_title(f"{_short(env_id)}: success rate")
+        paths[env_id] = _save_figure(fig, ax, _env_png(out_dir, env_id, "success-"))
     return paths
 
 
@@ -162,15 +207,33 @@ def plot_profiles(
     for index, (algo, (profile, low, high)) in enumerate(sorted(profiles.items())):
         ax.plot(taus, profile, color=f"C{index}", label=algo)
         ax.fill_between(taus, low, high, color=f"C{index}", alpha=0.2, lw=0)
-    ax.set_xlabel("normalized score τ")
-    ax.set_ylabel("fraction of runs with score > τ")
+    ax.set(xlabel="normalized score τ", ylabel="fraction of runs with score > τ")
     ax.set_ylim(-0.02, 1.02)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save_figure(fig, ax, path, legend_size=None)
+
+
+def plot_episodes(episodes: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
+    """One PNG per env: each run's training-episode scores and their moving average, with the
+    solved score as a line where the env has one."""
+    paths = {}
+    for env_id, env_rows in episodes.groupby("env"):
+        env_id = str(env_id)
+        summary = episode_scores.summary([], env_id)
+        rule, window = summary["rule"], summary["window"]
+        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+        for index, ((algo, seed), rows) in enumerate(env_rows.groupby(["algo", "seed"])):
+            scores = rows["score"].to_numpy(dtype=float)
+            ax.plot(rows["episode"], scores, color=f"C{index}", alpha=0.3, lw=0.8)
+            # Empty while a run has fewer episodes than the window, labelled all the same.
+            average = episode_scores.moving_average(scores, window)
+            episodes_axis = rows["episode"].to_numpy()[window - 1 :]
+            ax.plot(episodes_axis, average, color=f"C{index}", label=f"{algo} seed {seed}")
+        if rule is not None:
+            ax.axhline(rule.score, color="black", ls="--", lw=0.8, label=f"solved: {rule.score:g}")
+        ax.set(xlabel="training episode", ylabel=f"score (thin), {window}-episode average (thick)")
+        ax.set_title(f"{_short(env_id)}: training episodes")
+        paths[env_id] = _save_figure(fig, ax, _env_png(out_dir, env_id, "episodes-"))
+    return paths
 
 
 # Sections ----------------------------------------------------------------------------------
@@ -178,62 +241,31 @@ def plot_profiles(
 
 def table1_lines(scores: pd.DataFrame) -> list[str]:
     """The paper's Table 1 layout per algorithm, the paper's DDPG numbers beside ours."""
+    kinds = ("low-dim", "pixels")
+    header = ["task"]
+    for kind in kinds:
+        header += [f"{kind} av", "paper", f"{kind} best", "paper"]
+    header.append("seeds, steps")
     lines: list[str] = []
-    tasks = {env: paper_task(env) for env in scores["env"].unique()}
     for algo, rows in scores.groupby("algo"):
-        cells: dict[str, dict[bool, tuple[float, float, int, int]]] = {}
+        cells: dict[str, dict[str, pd.DataFrame]] = {}  # task -> kind -> its runs
         for env_id, env_rows in rows.groupby("env"):
-            task, pixels = tasks[str(env_id)]
-            if task is None:
-                continue
-            values = env_rows["score"].to_numpy(dtype=float)
-            cells.setdefault(task, {})[pixels] = (
-                float(np.mean(values)),
-                float(np.max(values)),
-                len(values),
-                int(env_rows["step"].min()),
-            )
-        if not cells:
-            continue
-        lines += [f"### {algo}", ""]
-        header = [
-            "task",
-            "low-dim av",
-            "paper",
-            "low-dim best",
-            "paper",
-            "pixels av",
-            "paper",
-            "pixels best",
-            "paper",
-            "seeds, steps",
-        ]
+            task, pixels = paper_task(str(env_id))
+            if task is not None:
+                cells.setdefault(task, {})["pixels" if pixels else "low-dim"] = env_rows
         body = []
         for task, paper in PAPER_TABLE_1.items():
-            if task not in cells:
+            ran = cells.get(task)
+            if ran is None:
                 continue
-            low = cells[task].get(False)
-            pix = cells[task].get(True)
-            extent = "; ".join(
-                f"{kind}: {c[2]} x {c[3]:,}"
-                for kind, c in (("low-dim", low), ("pixels", pix))
-                if c is not None
-            )
-            body.append(
-                [
-                    task,
-                    _num(low[0]) if low else "",
-                    _num(paper[0]),
-                    _num(low[1]) if low else "",
-                    _num(paper[1]),
-                    _num(pix[0]) if pix else "",
-                    _num(paper[2]),
-                    _num(pix[1]) if pix else "",
-                    _num(paper[3]),
-                    extent,
-                ]
-            )
-        lines += [*_table(header, body), ""]
+            row = [task]
+            for index, kind in enumerate(kinds):
+                av, best = _av_best(ran[kind]) if kind in ran else ("", "")
+                row += [av, _num(paper[2 * index]), best, _num(paper[2 * index + 1])]
+            row.append("; ".join(f"{kind}: {_extent(ran[kind])}" for kind in kinds if kind in ran))
+            body.append(row)
+        if body:
+            lines += [f"### {algo}", "", *_table(header, body)]
     return lines
 
 
@@ -242,42 +274,25 @@ def other_tasks_lines(scores: pd.DataFrame) -> list[str]:
     rows = scores[[paper_task(e)[0] is None for e in scores["env"]]]
     if rows.empty:
         return []
-    body = []
-    for (env_id, algo), cell in rows.groupby(["env", "algo"]):
-        values = cell["score"].to_numpy(dtype=float)
-        body.append(
-            [
-                _short(str(env_id)),
-                str(algo),
-                _num(float(np.mean(values))),
-                _num(float(np.max(values))),
-                f"{len(values)} x {int(cell['step'].min()):,}",
-            ]
-        )
-    return [
-        "## Other tasks",
-        "",
-        *_table(["env", "algorithm", "av", "best", "seeds x steps"], body),
-        "",
-    ]
+
+    def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
+        av, best = _av_best(cell)
+        return {"av": av, "best": best, "seeds x steps": _extent(cell)}
+
+    return ["## Other tasks", "", *_per_task(rows, cells)]
 
 
 def returns_lines(scores: pd.DataFrame, normalize: Normalizer) -> list[str]:
-    body = []
-    for (env_id, algo), cell in scores.groupby(["env", "algo"]):
+    def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
         values = cell["return"].to_numpy(dtype=float)
-        body.append(
-            [
-                _short(str(env_id)),
-                str(algo),
-                f"{np.mean(values):.1f} ± {np.std(values):.1f}",
-                f"{np.max(values):.1f}",
-                f"{normalize.random[str(env_id)]:.1f}",
-                f"{normalize.reference[str(env_id)]:.1f} ({normalize.label[str(env_id)]})",
-            ]
-        )
-    header = ["env", "algorithm", "final return (mean ± std)", "best", "random", "score-1 return"]
-    return ["## Final returns", "", *_table(header, body), ""]
+        return {
+            "final return (mean ± std)": f"{np.mean(values):.1f} ± {np.std(values):.1f}",
+            "best": f"{np.max(values):.1f}",
+            "random": f"{normalize.random[env_id]:.1f}",
+            "score-1 return": f"{normalize.reference[env_id]:.1f} ({normalize.label[env_id]})",
+        }
+
+    return ["## Final returns", "", *_per_task(scores, cells)]
 
 
 def stability_lines(
@@ -299,16 +314,7 @@ def stability_lines(
     if summary.empty:
         return []
     share = f"{LAST_FRACTION:.0%}"
-    lines = [
-        "## Stability",
-        "",
-        f"Normalized, per run: *final* is the scored evaluation, *last {share}* the mean of the "
-        f"run's last {share} of evaluations, *drop* the score of its best evaluation after its "
-        "first update (before it, the untrained policy is measured) minus the final one. A run "
-        f"whose drop exceeds {COLLAPSE_DROP:g} counts as *collapsed*. Per run: "
-        "[`stability.csv`](stability.csv).",
-        "",
-    ]
+    header = ["algorithm", "runs", "final (mean)", f"last {share} (mean)", "median drop"]
     body = [
         [
             str(r.algo),
@@ -321,48 +327,27 @@ def stability_lines(
         ]
         for r in summary.itertuples()
     ]
-    header = ["algorithm", "runs", "final (mean)", f"last {share} (mean)", "median drop"]
-    lines += [*_table([*header, "largest drop", "collapsed"], body), ""]
-    body = []
-    for (env_id, algo), cell in stability.groupby(["env", "algo"]):
-        body.append(
-            [
-                _short(str(env_id)),
-                str(algo),
-                _num(cell["final"].mean()),
-                _num(cell["last_fifth"].mean()),
-                _num(cell["drop"].median()),
-                _num(cell["drop"].max()),
-                ", ".join(f"{d:.2f}" for d in cell.sort_values("seed")["drop"]),
-            ]
-        )
-    header = ["env", "algorithm", "final av", f"last {share} av", "median drop", "largest drop"]
-    lines += [*_table([*header, "drop per seed"], body), ""]
-    return lines
-
-
-def plot_success_curves(evaluations: pd.DataFrame, out_dir: Path, reps: int) -> dict[str, Path]:
-    """One PNG per env with success data: the mean success rate over seeds with a 95% bootstrap
-    band, each algorithm in the colour of its return curve."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {}
-    for env_id, env_rows in evaluations.groupby("env"):
-        known = env_rows.dropna(subset=["success_rate"])
-        if known.empty:
-            continue
-        algos = sorted(env_rows["algo"].unique())  # the return curves' colour order
-        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
-        _plot_mean_bands(ax, known, "success_rate", algos, reps)
-        ax.set_ylim(-0.02, 1.02)
-        paths[str(env_id)] = _save_figure(
-            fig,
-            ax,
-            out_dir / f"success-{str(env_id).replace('/', '-')}.png",
-            "environment steps",
-            "evaluation success rate",
-            f"{_short(str(env_id))}: success rate",
-        )
-    return paths
+    return [
+        "## Stability",
+        "",
+        f"Normalized, per run: *final* is the scored evaluation, *last {share}* the mean of the "
+        f"run's last {share} of evaluations, *drop* the score of its best evaluation after its "
+        "first update (before it, the untrained policy is measured) minus the final one. A run "
+        f"whose drop exceeds {COLLAPSE_DROP:g} counts as *collapsed*. Per run: "
+        "[`stability.csv`](stability.csv).",
+        "",
+        *_table([*header, "largest drop", "collapsed"], body),
+        *_per_task(
+            stability,
+            lambda env_id, cell: {
+                "final av": _num(cell["final"].mean()),
+                f"last {share} av": _num(cell["last_fifth"].mean()),
+                "median drop": _num(cell["drop"].median()),
+                "largest drop": _num(cell["drop"].max()),
+                "drop per seed": ", ".join(f"{d:.2f}" for d in cell.sort_values("seed")["drop"]),
+            },
+        ),
+    ]
 
 
 def success_lines(
@@ -378,20 +363,19 @@ def success_lines(
         on=["algo", "env", "seed", "step"],
         how="left",
     )
-    body = []
-    for (env_id, algo), cell in final[final["env"].isin(with_success)].groupby(["env", "algo"]):
+
+    def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
         cell = cell.sort_values("seed")
         rates = cell["success_rate"].to_numpy(dtype=float)
-        body.append(
-            [
-                _short(str(env_id)),
-                str(algo),
-                _num(float(np.nanmean(rates)) if np.isfinite(rates).any() else np.nan, 2),
-                ", ".join(_num(r, 2) for r in rates),
-                f"{len(cell)} x {int(cell['step'].min()):,}",
-                f"{int(cell['episodes'].min())}",
-            ]
-        )
+        return {
+            "success rate (mean)": _num(
+                np.nanmean(rates) if np.isfinite(rates).any() else np.nan, 2
+            ),
+            "per seed": ", ".join(_num(r, 2) for r in rates),
+            "seeds x steps": _extent(cell),
+            "episodes": f"{int(cell['episodes'].min())}",
+        }
+
     lines = [
         "## Success rate",
         "",
@@ -401,23 +385,19 @@ def success_lines(
         "seeds that recorded it (–: runs from before success was recorded), and per seed in "
         "seed order.",
         "",
-        *_table(
-            ["env", "algorithm", "success rate (mean)", "per seed", "seeds x steps", "episodes"],
-            body,
-        ),
-        "",
+        *_per_task(final[final["env"].isin(with_success)], cells),
     ]
     without = sorted(set(evaluations["env"]) - set(with_success))
     if without:
         lines += [
             "No success data for "
-            + ", ".join(_short(str(e)) for e in without)
+            + ", ".join(_short(e) for e in without)
             + " (the task defines no success, or its runs predate the success column).",
             "",
         ]
-    for env_id, path in sorted(plot_success_curves(evaluations, out / "curves", reps).items()):
-        lines += [f"![{_short(env_id)} success rate]({path.relative_to(out)})", ""]
-    return lines
+    return lines + _images(
+        plot_success_curves(evaluations, out / "curves", reps), out, " success rate"
+    )
 
 
 def aggregate_lines(scores: pd.DataFrame, out_dir: Path, reps: int) -> list[str]:
@@ -444,7 +424,6 @@ def aggregate_lines(scores: pd.DataFrame, out_dir: Path, reps: int) -> list[str]
         "shortfall below score 1 (lower is better).",
         "",
         *_table(["algorithm", *names], body),
-        "",
         "Performance profiles (fraction of runs above each score, 95% bands):",
         "",
         f"![performance profiles]({profiles.name})",
@@ -502,38 +481,6 @@ def normalization_lines(normalize: Normalizer) -> list[str]:
     return [*lines, ""]
 
 
-def plot_episodes(episodes: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
-    """One PNG per env: each run's training-episode scores and their moving average, with the
-    solved score as a line where the env has one."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {}
-    for env_id, env_rows in episodes.groupby("env"):
-        summary = episode_scores.summary([], str(env_id))
-        rule, window = summary["rule"], summary["window"]
-        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
-        for index, ((algo, seed), rows) in enumerate(env_rows.groupby(["algo", "seed"])):
-            color = f"C{index}"
-            scores = rows["score"].to_numpy(dtype=float)
-            ax.plot(rows["episode"], scores, color=color, alpha=0.3, lw=0.8)
-            average = episode_scores.moving_average(scores, window)
-            if len(average):
-                episodes_axis = rows["episode"].to_numpy()[window - 1 :]
-                ax.plot(episodes_axis, average, color=color, label=f"{algo} seed {seed}")
-            else:
-                ax.plot([], [], color=color, label=f"{algo} seed {seed}")
-        if rule is not None:
-            ax.axhline(rule.score, color="black", ls="--", lw=0.8, label=f"solved: {rule.score:g}")
-        paths[str(env_id)] = _save_figure(
-            fig,
-            ax,
-            out_dir / f"episodes-{str(env_id).replace('/', '-')}.png",
-            "training episode",
-            f"score (thin), {window}-episode average (thick)",
-            f"{_short(str(env_id))}: training episodes",
-        )
-    return paths
-
-
 def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> list[str]:
     """The training-episode section: per run, the episodes logged, the last and best moving
     average and, where the env defines "solved", the episodes until solved."""
@@ -551,10 +498,10 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
         "",
     ]
     for env_id in sorted(episodes["env"].unique()):
-        rule = episode_scores.solved_rule(str(env_id))
+        rule = episode_scores.SOLVED.get(str(env_id))
         if rule is not None:
             lines += [
-                f"**{_short(str(env_id))}** is solved at the first episode count at which the "
+                f"**{_short(env_id)}** is solved at the first episode count at which the "
                 f"{rule.window}-episode moving average of the scores (each averaged over the "
                 f"envs first) reaches {rule.score:g} ({rule.source}). *solved at episode* is "
                 f"that count, the end of the first {rule.window}-episode window that averages "
@@ -565,57 +512,37 @@ def episodes_lines(episodes: pd.DataFrame, runs: pd.DataFrame, out: Path) -> lis
                 "",
             ]
     body = []
-    plots = plot_episodes(episodes, out / "curves")
     for (env_id, algo, seed), rows in episodes.groupby(["env", "algo", "seed"]):
         scores = rows.sort_values("episode")["score"].to_numpy(dtype=float)
         summary = episode_scores.summary(scores, str(env_id))
-        solved_at = summary["solved_at"]
-        before, wall = "", ""
-        if summary["rule"] is None:
-            solved = ""
-        elif solved_at is not None:
-            solved = f"**{solved_at}**"
-            before = str(solved_at - summary["window"])
+        solved_at, window = summary["solved_at"], summary["window"]
+        solved, before, wall = "", "", ""
+        if solved_at is not None:
+            solved, before = f"**{solved_at}**", str(solved_at - window)
             at = rows[rows["episode"] == solved_at]
-            if "wall_time_s" in rows and len(at):
+            if len(at):
                 wall = f"{float(at['wall_time_s'].iloc[0]) / 60:.0f} min"
-        else:
+        elif summary["rule"] is not None:
             still = "" if finished.get((algo, env_id, seed), False) else " (still running)"
             solved = f"not solved within {summary['episodes']} episodes{still}"
         body.append(
-            [
-                _short(str(env_id)),
-                str(algo),
-                str(seed),
-                str(summary["episodes"]),
-                f"{int(rows['envs'].iloc[-1])}",
-                f"{scores[-1]:.2f}",
-                str(summary["window"]),
-                _num(summary["last_average"], 2),
-                _num(summary["best_average"], 2),
-                solved,
-                before,
-                wall,
-            ]
+            {
+                "env": _short(env_id),
+                "algorithm": str(algo),
+                "seed": str(seed),
+                "episodes": str(summary["episodes"]),
+                "envs": f"{int(rows['envs'].iloc[-1])}",
+                "last score": f"{scores[-1]:.2f}",
+                "window": str(window),
+                "last average": _num(summary["last_average"], 2),
+                "best average": _num(summary["best_average"], 2),
+                "solved at episode": solved,
+                "episodes before the window": before,
+                "wall time to solved": wall,
+            }
         )
-    header = [
-        "env",
-        "algorithm",
-        "seed",
-        "episodes",
-        "envs",
-        "last score",
-        "window",
-        "last average",
-        "best average",
-        "solved at episode",
-        "episodes before the window",
-        "wall time to solved",
-    ]
-    lines += [*_table(header, body), ""]
-    for env_id, path in sorted(plots.items()):
-        lines += [f"![{_short(env_id)} training episodes]({path.relative_to(out)})", ""]
-    return lines
+    lines += _dict_table(body)
+    return lines + _images(plot_episodes(episodes, out / "curves"), out, " training episodes")
 
 
 def write_report(
@@ -627,7 +554,7 @@ def write_report(
     """Writes the report of ``runs_dir`` (see the module docstring); returns ``report.md``."""
     runs_dir = Path(runs_dir).resolve()
     out = Path(out_dir) if out_dir is not None else runs_dir / "report"
-    out.mkdir(parents=True, exist_ok=True)
+    (out / "curves").mkdir(parents=True, exist_ok=True)
     evaluations, runs = load_runs(runs_dir)
     if evaluations.empty:
         raise ValueError(f"no evaluations under {runs_dir} (no */*/seed_*/evaluations.csv)")
@@ -679,14 +606,14 @@ def write_report(
     if not episodes.empty:
         episodes.to_csv(out / "episodes.csv", index=False)
     lines += episodes_lines(episodes, runs, out)
-    lines += ["## Learning curves", ""]
     lines += [
+        "## Learning curves",
+        "",
         "Mean evaluation return over seeds with a 95% bootstrap band (over seeds), up to the "
         "last step every seed reached.",
         "",
+        *_images(curves, out),
     ]
-    for env_id, path in sorted(curves.items()):
-        lines += [f"![{_short(env_id)}]({path.relative_to(out)})", ""]
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n")
     return report
