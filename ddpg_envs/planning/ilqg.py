@@ -127,10 +127,7 @@ class ILQGPlanner(Planner):
         cost = -float(np.sum(self.objective.planning_reward(features, plan)))
 
         derivatives = self._derivatives(before, states, features, plan)
-        while True:
-            gains = self._backward_pass(plan, *derivatives)
-            if gains is not None:
-                break
+        while (gains := self._backward_pass(plan, *derivatives)) is None:
             if not self._raise_mu():
                 return  # regularization at its ceiling: keep the plan
         k, big_k, dv1, dv2 = gains
@@ -231,21 +228,20 @@ class ILQGPlanner(Planner):
     # -- line search --------------------------------------------------------------------------
     def _feedback_rollout(self, state0, plan, nominal_x, alpha, k, big_k):
         """Rolls out the updated plan with its feedback; returns its actions and cost."""
-        model, data, sim = self.sim.model, self.sim.data, self.sim
+        sim = self.sim
+        model, data = sim.model, sim.data
         mujoco.mj_setState(model, data, state0, STATE_SPEC)
         data.warning.number[:] = 0  # _diverged reads the counts of this rollout only
         actions = np.empty_like(plan)
         states = np.empty((self.horizon, sim.nstate))
-        x = self._x
-        n_sub = sim.n_substeps
         for t in range(self.horizon):
             dx = np.concatenate((data.qpos, data.qvel)) - nominal_x[t]
             u = np.clip(plan[t] + alpha * k[t] + big_k[t] @ dx, sim.ctrl_low, sim.ctrl_high)
             actions[t] = u
             data.ctrl[:] = u
-            mujoco.mj_step(model, data, n_sub)
+            mujoco.mj_step(model, data, sim.n_substeps)
             mujoco.mj_getState(model, data, states[t], STATE_SPEC)
-        if not np.all(np.isfinite(states[:, x])) or _diverged(data):
+        if not np.all(np.isfinite(states[:, self._x])) or _diverged(data):
             return actions, float("inf")
         features = self.objective.features_of_states(states, self._scratch)
         return actions, -float(np.sum(self.objective.planning_reward(features, actions)))

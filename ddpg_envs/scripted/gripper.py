@@ -13,9 +13,8 @@ OPEN, CLOSE = -1.0, 1.0
 HAND_DOWN = math.pi / 2  # the sum of the arm angles with the hand pointing at the floor
 TASK_DAMPING = 0.01  # m (and rad): regularizes the task-space inverse near singular poses
 APPROACH_HEIGHT = 0.15  # m above the box's centre, before descending onto it
-GRASP_HEIGHT = (
-    0.015  # m: the grasp site this far above the box centre keeps the fingertips off the floor
-)
+#: m: the grasp site this far above the box centre keeps the fingertips off the floor
+GRASP_HEIGHT = 0.015
 
 
 class GripperGraspController:

@@ -24,23 +24,19 @@ def linearize(
     data = mujoco.MjData(model)
     x0 = np.concatenate([qpos, np.zeros(nv)])
 
-    def step(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def step(z: np.ndarray) -> np.ndarray:  # z = (qpos, qvel, ctrl)
         mujoco.mj_resetData(model, data)
-        data.qpos[:], data.qvel[:], data.ctrl[:] = x[:nv], x[nv:], u
+        data.qpos[:], data.qvel[:], data.ctrl[:] = z[:nv], z[nv : 2 * nv], z[2 * nv :]
         mujoco.mj_step(model, data, nstep=n_substeps)
         return np.concatenate([data.qpos, data.qvel])
 
-    a = np.zeros((2 * nv, 2 * nv))
-    b = np.zeros((2 * nv, nu))
-    for i in range(2 * nv):
-        dx = np.zeros(2 * nv)
-        dx[i] = eps
-        a[:, i] = (step(x0 + dx, ctrl) - step(x0 - dx, ctrl)) / (2 * eps)
-    for j in range(nu):
-        du = np.zeros(nu)
-        du[j] = eps
-        b[:, j] = (step(x0, ctrl + du) - step(x0, ctrl - du)) / (2 * eps)
-    return a, b
+    z0 = np.concatenate([x0, ctrl])
+    jacobian = np.zeros((2 * nv, 2 * nv + nu))
+    for i in range(z0.size):
+        dz = np.zeros(z0.size)
+        dz[i] = eps
+        jacobian[:, i] = (step(z0 + dz) - step(z0 - dz)) / (2 * eps)
+    return jacobian[:, : 2 * nv], jacobian[:, 2 * nv :]
 
 
 def lqr_gain(

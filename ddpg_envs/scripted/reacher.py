@@ -39,10 +39,14 @@ class ReacherJacobianController:
         link2, link3 = model.body("link2"), model.body("link3")
         fingertip = model.site("fingertip")
         self.lengths = np.array([float(link2.pos[0]), float(link3.pos[0]), float(fingertip.pos[0])])
-        self.gears = np.array(
-            [float(model.actuator(j).gear[0]) for j in JOINTS]
-        )  # actuators are named after their joints
-        self.inertia = straight_pose_inertia(env)
+        # The actuators are named after their joints.
+        self.gears = np.array([float(model.actuator(j).gear[0]) for j in JOINTS])
+        # The joint-space inertia's diagonal with the arm straight (kg m^2).
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        full = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, full)
+        self.inertia = np.diag(full).copy()
         self.gain = gain
         self.velocity_gain = velocity_gain
         self.damping = damping
@@ -68,13 +72,3 @@ class ReacherJacobianController:
         wanted += projector @ (self.posture_gain * np.array([0.0, -angles[1], -angles[2]]))
         torque = self.velocity_gain * self.inertia * (wanted - velocity)
         return np.clip(torque / self.gears, -1.0, 1.0).astype(np.float32)
-
-
-def straight_pose_inertia(env: ReacherEnv) -> np.ndarray:
-    """The diagonal of the joint-space inertia matrix with the arm straight (kg m^2)."""
-    model = env.physics.model
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
-    return np.diag(full).copy()
