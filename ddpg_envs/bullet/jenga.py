@@ -1,13 +1,8 @@
-"""The Franka Panda Jenga tasks (``Jenga-v0``, ``JengaTarget-v0``, ``JengaPlace-v0``).
+"""The Franka Panda Jenga envs (``Jenga-v0``, ``JengaTarget-v0``, ``JengaPlace-v0``).
 
-The task of the project report *Analysis and Empirical Evaluation of Deep Deterministic Policy
-Gradient in a Continuous Environment*: a Panda arm must touch the middle one of three upright
-blocks without disturbing the other two.
-
-Each env composes four parts, as panda-gym's envs do: a :class:`~ddpg_envs.bullet.sim.BulletSim`
-(one ``DIRECT`` PyBullet server per env), a :class:`~ddpg_envs.bullet.robot.Panda`, the
-:class:`~ddpg_envs.bullet.scene.JengaScene` and a task of :mod:`ddpg_envs.bullet.task`
-(:class:`~ddpg_envs.bullet.task.TouchTask` or :class:`~ddpg_envs.bullet.task.PlaceTask`). The
+Each env composes, as panda-gym's envs do, a :class:`~ddpg_envs.bullet.sim.BulletSim` (one
+``DIRECT`` PyBullet server per env), a :class:`~ddpg_envs.bullet.robot.Panda`, the
+:class:`~ddpg_envs.bullet.scene.JengaScene` and a task of :mod:`ddpg_envs.bullet.task`. The
 world is built once in the constructor; ``reset`` restores a snapshot of the freshly built world
 and then sets the seeded start poses, so that an episode depends only on its seed and actions,
 not on what ran before in the same world.
@@ -15,6 +10,7 @@ not on what ran before in the same world.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
@@ -344,7 +340,7 @@ class JengaEnv(gym.Env):
         self.task.reset_goal(self.scene, self.np_random)
         obs, reward, info = self.task.evaluate(self.robot, self.scene, *self.scene.read())
         self._last_obs, self._last_reward = obs, reward
-        return self._copy_obs(obs), info
+        return copy.deepcopy(obs), info
 
     def step(self, action):
         if self.sim.client < 0:
@@ -361,7 +357,7 @@ class JengaEnv(gym.Env):
             # The new state is garbage: hand back the last valid one and end the episode.
             info = {"physics_error": error}
             self._broken = True
-            return self._copy_obs(self._last_obs), self._last_reward, False, True, info
+            return copy.deepcopy(self._last_obs), self._last_reward, False, True, info
         terminated, truncated = self.task.episode_end(positions, info)
         # Returned without a copy: `obs` is a new array every step, and the env only reads it.
         self._last_obs, self._last_reward = obs, reward
@@ -385,55 +381,40 @@ class JengaEnv(gym.Env):
 
     def close(self) -> None:
         """Disconnects this env's own Bullet server; calling it again does nothing."""
-        sim = getattr(self, "sim", None)
-        if sim is not None:
-            sim.close()
-
-    @staticmethod
-    def _copy_obs(obs: Any) -> Any:
-        if isinstance(obs, dict):
-            return {k: v.copy() for k, v in obs.items()}
-        return obs.copy()
+        self.sim.close()
 
     def _ensure_open(self) -> None:
         if self.sim.closed:
             raise RuntimeError(f"{type(self).__name__}: the env is closed")
 
     # ------------------------------------------------------------------ copies and pickles
-    def _snapshot(self) -> dict[str, Any]:
-        """The dynamic state: enough to continue the episode in a rebuilt world."""
-        return {
-            "scene": self.scene.snapshot(),
-            "joints": self.robot.snapshot(),
-            "task": self.task.snapshot(),
-            "rng": None if self._np_random is None else self._np_random.bit_generator.state,
-            "last_obs": None if self._last_obs is None else self._copy_obs(self._last_obs),
-            "last_reward": self._last_reward,
-        }
-
-    def _restore(self, snap: dict[str, Any]) -> None:
-        self.scene.restore(snap["scene"])
-        self.robot.restore(snap["joints"])
-        self.task.restore(snap["task"])
-        if snap["rng"] is not None:
-            rng = np.random.Generator(np.random.PCG64())
-            rng.bit_generator.state = snap["rng"]
-            self._np_random = rng
-        self._last_obs = snap["last_obs"]
-        self._last_reward = snap["last_reward"]
-
     def __getstate__(self) -> dict[str, Any]:
-        snapshot = None if self.sim.closed else self._snapshot()
+        # The dynamic state, enough to continue the episode in a rebuilt world; None when closed.
+        snapshot = None
+        if not self.sim.closed:
+            snapshot = {
+                "scene": self.scene.snapshot(),
+                "joints": self.robot.snapshot(),
+                "task": self.task.snapshot(),
+                "rng": copy.deepcopy(self._np_random),
+                "last_obs": copy.deepcopy(self._last_obs),
+                "last_reward": self._last_reward,
+            }
         return {"init_kwargs": self._init_kwargs, "snapshot": snapshot, "spec": self.spec}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         # A new world of its own (never the original's connection), then the same state.
         type(self).__init__(self, **state["init_kwargs"])
         self.spec = state["spec"]
-        if state["snapshot"] is None:
+        snap = state["snapshot"]
+        if snap is None:
             self.close()
-        else:
-            self._restore(state["snapshot"])
+            return
+        self.scene.restore(snap["scene"])
+        self.robot.restore(snap["joints"])
+        self.task.restore(snap["task"])
+        self._np_random = snap["rng"]
+        self._last_obs, self._last_reward = snap["last_obs"], snap["last_reward"]
 
 
 class JengaPlaceEnv(JengaEnv):

@@ -127,7 +127,6 @@ class Panda:
         self._finger_q = [FINGER_OPENING] * len(FINGER_JOINTS)
         self.action_dim = 3 if control_mode == "ee_delta" else len(ARM_JOINTS)
 
-    # ----------------------------------------------------------------------------------------
     def reset(self, joint_positions: np.ndarray) -> None:
         """Puts the arm at rest at ``joint_positions`` and (re)arms the motors of the mode."""
         c = self.sim.client
@@ -190,7 +189,7 @@ class Panda:
                 physicsClientId=c,
             )
             return
-        target = self.ee_position() + action * self.ee_step
+        target = np.array(self.ee_pose()[0]) + action * self.ee_step
         q = p.calculateInverseKinematics(
             self.body,
             EE_LINK,
@@ -201,7 +200,6 @@ class Panda:
         )
         self._position_targets(np.clip(np.asarray(q[:7]), self.lower, self.upper))
 
-    # ----------------------------------------------------------------------------------------
     def joint_state(self) -> tuple[list[float], list[float]]:
         """Arm joint angles (rad) and velocities (rad/s), as lists (see JengaScene.read)."""
         states = p.getJointStates(self.body, self._joints, physicsClientId=self.sim.client)
@@ -227,9 +225,6 @@ class Panda:
             self.body, EE_LINK, computeForwardKinematics=True, physicsClientId=self.sim.client
         )
         return s[4], s[5]
-
-    def ee_position(self) -> np.ndarray:
-        return np.array(self.ee_pose()[0])
 
     def gripper_touches(self, body: int) -> bool:
         """Whether the hand or a finger is in contact with ``body`` (Bullet's contact points)."""

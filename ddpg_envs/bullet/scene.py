@@ -1,8 +1,5 @@
 """The Jenga scene: three upright blocks in a row on a table.
 
-The scene of the project report *Analysis and Empirical Evaluation of Deep Deterministic Policy
-Gradient in a Continuous Environment*.
-
 :class:`JengaScene` owns the bodies of the scene, their seeded start poses and the per-step reads,
 as panda-gym's task owns its objects; what the agent is asked to do with them (observation,
 reward, success, episode end) is :mod:`ddpg_envs.bullet.task`'s.

@@ -13,6 +13,7 @@ with the same settings and an empty world (the owner rebuilds its scene, see ``J
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import re
@@ -141,20 +142,16 @@ class BulletSim:
     def close(self) -> None:
         """Disconnects this sim's own server; calling it again does nothing."""
         if self.client >= 0 and self._pid == os.getpid():
-            try:
+            # Already gone (e.g. at interpreter shutdown): nothing left to free.
+            with contextlib.suppress(p.error):
                 p.disconnect(physicsClientId=self.client)
-            except p.error:  # already gone (e.g. interpreter shutdown): nothing left to free
-                pass
         self.client = -1
 
     def __del__(self) -> None:
         # Guarded: __init__ may have failed before `client` existed, and at interpreter exit the
         # pybullet module may already be torn down (nothing left to free then).
-        if getattr(self, "client", -1) >= 0:
-            try:
-                self.close()
-            except Exception:
-                pass
+        with contextlib.suppress(Exception):
+            self.close()
 
     # A copy gets its own fresh connection; it never shares (or later disconnects) this one.
     def __reduce__(self):

@@ -68,9 +68,7 @@ class TouchTask:
     """Touch the target block without disturbing the other two (``Jenga-v0``, ``JengaTarget-v0``).
 
     Args:
-        target: ``"left"``, ``"middle"``, ``"right"``, or ``"random"`` (drawn per episode).
-        target_in_obs: append the one-hot target to the observation; ``None`` means "only if the
-            target is random".
+        target, target_in_obs: as :class:`~ddpg_envs.bullet.jenga.JengaEnv`'s.
         owner: the env's name, which error messages start with.
     """
 
