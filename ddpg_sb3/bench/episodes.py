@@ -74,10 +74,6 @@ SOLVED: dict[str, SolvedRule] = {
 DEFAULT_WINDOW = arm_reacher.SOLVED_WINDOW  # moving average of envs without a rule
 
 
-def solved_rule(env_id: str) -> SolvedRule | None:
-    return SOLVED.get(env_id)
-
-
 def moving_average(scores: Sequence[float], window: int) -> np.ndarray:
     """Mean of each ``window`` consecutive scores (empty when there are fewer)."""
     values = np.asarray(scores, dtype=np.float64)
@@ -162,7 +158,7 @@ class EpisodeLog:
 def summary(scores: Sequence[float], env_id: str) -> dict[str, Any]:
     """Per run: episodes logged, the last and the best moving average (over the rule's window,
     else :data:`DEFAULT_WINDOW`) and, where the env has a rule, the episode that solved it."""
-    rule = solved_rule(env_id)
+    rule = SOLVED.get(env_id)
     window = rule.window if rule else DEFAULT_WINDOW
     averages = moving_average(scores, window)
     return {

@@ -13,7 +13,7 @@ planner's, a score is ``ddpg_envs.planning.normalized_score(env_id, R)``.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -34,11 +34,8 @@ def load_runs(runs_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(evaluations: one row per evaluation with the CSV's columns, runs: one row per run
     folder with its algorithm, env, seed, budget, last step, whether it finished and its
     ``learning_starts``)."""
-    runs_dir = Path(runs_dir)
     frames, runs = [], []
-    for run_json in sorted(runs_dir.glob("*/*/seed_*/run.json")):
-        store = RunStore(run_json.parent)
-        config = store.config()["config"]  # type: ignore[index]
+    for store, config in _run_stores(runs_dir):
         rows = store.evaluations()
         done = store.done()
         # run.json keeps the budget of the first start; done.json, written only when a budget
@@ -52,17 +49,14 @@ def load_runs(runs_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
                 "budget": budget,
                 "last_step": rows[-1]["step"] if rows else 0,
                 "finished": done is not None and done["steps"] >= budget,
-                "folder": str(run_json.parent.relative_to(runs_dir)),
+                "folder": str(store.folder.relative_to(runs_dir)),
                 # Evaluations up to here measure the untrained policy (None: not recorded).
                 "learning_starts": config.get("hyperparams", {}).get("learning_starts"),
             }
         )
         if rows:
             frames.append(pd.DataFrame(rows, columns=list(CSV_COLUMNS)))
-    evaluations = (
-        pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(CSV_COLUMNS))
-    )
-    evaluations = evaluations.sort_values(["env", "algo", "seed", "step"], ignore_index=True)
+    evaluations = _concat(frames, CSV_COLUMNS, "step")
     return evaluations, pd.DataFrame(runs)
 
 
@@ -70,22 +64,27 @@ def load_episodes(runs_dir: str | Path) -> pd.DataFrame:
     """The training episodes of every run folder with an ``episodes.csv`` (spec key
     ``episode_log``): one row per episode, its run's algorithm, env and seed first."""
     frames = []
+    for store, config in _run_stores(runs_dir):
+        rows = store.episodes()
+        if rows:
+            run = {"algo": config["name"], "env": config["env_id"], "seed": config["seed"]}
+            columns = [*run, *EPISODE_COLUMNS]
+            frames.append(pd.DataFrame([{**run, **row} for row in rows], columns=columns))
+    return _concat(frames, ("algo", "env", "seed", *EPISODE_COLUMNS), "episode")
+
+
+def _run_stores(runs_dir: str | Path) -> Iterator[tuple[RunStore, dict[str, Any]]]:
+    """Every run folder of ``runs_dir`` in path order, with its ``run.json`` config."""
     for run_json in sorted(Path(runs_dir).glob("*/*/seed_*/run.json")):
         store = RunStore(run_json.parent)
-        rows = store.episodes()
-        if not rows:
-            continue
-        config = store.config()["config"]  # type: ignore[index]
-        frame = pd.DataFrame(rows, columns=list(EPISODE_COLUMNS))
-        frame.insert(0, "seed", config["seed"])
-        frame.insert(0, "env", config["env_id"])
-        frame.insert(0, "algo", config["name"])
-        frames.append(frame)
-    columns = ["algo", "env", "seed", *EPISODE_COLUMNS]
-    if not frames:
-        return pd.DataFrame(columns=columns)
-    episodes = pd.concat(frames, ignore_index=True)
-    return episodes.sort_values(["env", "algo", "seed", "episode"], ignore_index=True)
+        yield store, store.config()["config"]  # type: ignore[index]
+
+
+def _concat(frames: list[pd.DataFrame], columns: Iterable[str], last_key: str) -> pd.DataFrame:
+    """``frames`` in one table (an empty one with ``columns`` if there are none), sorted by
+    env, algorithm, seed and ``last_key``."""
+    table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(columns))
+    return table.sort_values(["env", "algo", "seed", last_key], ignore_index=True)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -160,35 +159,29 @@ def final_scores(evaluations: pd.DataFrame, normalize: Normalizer) -> pd.DataFra
 
 def paper_task(env_id: str) -> tuple[str | None, bool]:
     """(the paper's Table 1 task of ``env_id`` or None, whether it is a pixel id)."""
-    for entry in registry.ENV_TABLE:
-        if entry.id == env_id:
-            return entry.paper_task, False
-    for entry in registry.pixel_entries():
-        if entry.id == env_id:
-            return entry.paper_task, True
+    for pixels, entries in ((False, registry.ENV_TABLE), (True, registry.pixel_entries())):
+        for entry in entries:
+            if entry.id == env_id:
+                return entry.paper_task, pixels
     return None, False
 
 
-def score_matrices(
-    scores: pd.DataFrame,
-) -> tuple[dict[str, np.ndarray], list[str], int]:
+def score_matrices(scores: pd.DataFrame) -> tuple[dict[str, np.ndarray], list[str], int]:
     """Algorithm -> scores of shape (n_seeds, n_tasks) on the tasks every algorithm has, with
     the same number of seeds everywhere (the smallest count); returns them with the tasks and
     that count. Tasks with no scale (no run above random) are left out."""
     usable = scores.dropna(subset=["score"])
-    algos = sorted(usable["algo"].unique())
-    tasks = sorted(
-        set.intersection(*(set(usable[usable["algo"] == a]["env"]) for a in algos))
-        if algos
-        else set()
-    )
-    counts = usable[usable["env"].isin(tasks)].groupby(["algo", "env"]).size()
-    n_seeds = int(counts.min()) if len(counts) else 0
-    matrices = {}
-    for algo in algos:
-        columns = []
-        for env_id in tasks:
-            cell = usable[(usable["algo"] == algo) & (usable["env"] == env_id)]
-            columns.append(cell.sort_values("seed")["score"].to_numpy()[:n_seeds])
-        matrices[algo] = np.stack(columns, axis=1) if columns else np.zeros((0, 0))
+    envs = {algo: set(rows["env"]) for algo, rows in usable.groupby("algo")}
+    tasks = sorted(set.intersection(*envs.values())) if envs else []
+    seeds = {  # (algo, env) -> its scores in seed order
+        key: rows.sort_values("seed")["score"].to_numpy()
+        for key, rows in usable[usable["env"].isin(tasks)].groupby(["algo", "env"])
+    }
+    n_seeds = min((len(cell) for cell in seeds.values()), default=0)
+    matrices = {
+        algo: np.stack([seeds[algo, env_id][:n_seeds] for env_id in tasks], axis=1)
+        if tasks
+        else np.zeros((0, 0))
+        for algo in envs
+    }
     return matrices, tasks, n_seeds

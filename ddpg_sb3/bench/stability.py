@@ -54,22 +54,11 @@ def run_stability(
         run = run[run["step"] <= step].sort_values("step")
         values = normalize(str(env_id), run["return"].to_numpy(dtype=float))
         count = max(1, math.ceil(LAST_FRACTION * len(values)))
-        final = float(values[-1])
+        final, last_fifth = float(values[-1]), float(np.mean(values[-count:]))
         start = learning_starts.get((algo, env_id, seed)) or 0
         learned = values[run["step"].to_numpy() > start]
         best = float(np.max(learned)) if len(learned) else final
-        rows.append(
-            {
-                "algo": algo,
-                "env": env_id,
-                "seed": seed,
-                "step": int(step),
-                "final": final,
-                "last_fifth": float(np.mean(values[-count:])),
-                "best": best,
-                "drop": best - final,
-            }
-        )
+        rows.append((algo, env_id, seed, int(step), final, last_fifth, best, best - final))
     return pd.DataFrame(rows, columns=list(STABILITY_COLUMNS))
 
 
