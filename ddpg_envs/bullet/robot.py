@@ -35,6 +35,7 @@ action (the paper's action is the arm's joint torques) and are held open by posi
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pybullet as p
@@ -75,13 +76,10 @@ class Panda:
     Args:
         sim: the world to load into.
         base_position: world position of the base, m.
-        control_mode: ``"torque"`` (7 torques, the paper), ``"joint_velocity"`` (7 target joint
-            velocities) or ``"ee_delta"`` (3 end-effector displacements through inverse
-            kinematics, orientation held pointing down).
-        torque_scale: torque at action 1, as a fraction of each joint's URDF effort limit.
+        control_mode, torque_scale, ee_step: the action, one of :data:`CONTROL_MODES`, as the
+            action table of :class:`~ddpg_envs.bullet.jenga.JengaEnv` says.
         gravity_compensation: add the arm's gravity torques to the commanded torques (torque mode;
             the sum is clipped to the effort limits).
-        ee_step: end-effector displacement at action 1 in ``ee_delta`` mode, m per env step.
         cap_joint_velocity: cap every joint's speed at the largest URDF velocity limit
             (2.61 rad/s; why: the module docstring). The real arm's controller never exceeds its
             velocity limits either.
@@ -134,32 +132,31 @@ class Panda:
             p.resetJointState(self.body, j, float(q), 0.0, physicsClientId=c)
         for j in FINGER_JOINTS:
             p.resetJointState(self.body, j, FINGER_OPENING, 0.0, physicsClientId=c)
-        p.setJointMotorControlArray(
-            self.body,
-            list(FINGER_JOINTS),
+        self._motors(
             p.POSITION_CONTROL,
+            list(FINGER_JOINTS),
             targetPositions=self._finger_q,
             forces=[FINGER_FORCE] * len(FINGER_JOINTS),
-            physicsClientId=c,
         )
         if self.control_mode == "torque":
             # Off with the default velocity motors, or torques do nothing (module docstring).
-            p.setJointMotorControlArray(
-                self.body, self._joints, p.VELOCITY_CONTROL, forces=[0.0] * 7, physicsClientId=c
-            )
+            self._motors(p.VELOCITY_CONTROL, forces=[0.0] * 7)
         else:
             # Hold the start pose until the first action.
             self._position_targets(np.asarray(joint_positions, dtype=np.float64))
 
-    def _position_targets(self, q: np.ndarray) -> None:
+    def _motors(self, mode: int, joints: list[int] | None = None, **kwargs: Any) -> None:
+        """``setJointMotorControlArray`` of the arm joints (or of ``joints``)."""
         p.setJointMotorControlArray(
-            self.body,
-            self._joints,
+            self.body, joints or self._joints, mode, physicsClientId=self.sim.client, **kwargs
+        )
+
+    def _position_targets(self, q: np.ndarray) -> None:
+        self._motors(
             p.POSITION_CONTROL,
             targetPositions=q.tolist(),
             forces=self.effort.tolist(),
             positionGains=POSITION_GAINS,
-            physicsClientId=self.sim.client,
         )
 
     def set_action(self, action: np.ndarray) -> None:
@@ -175,18 +172,13 @@ class Panda:
                     )[:7]
                 )
                 np.clip(tau, -self.effort, self.effort, out=tau)
-            p.setJointMotorControlArray(
-                self.body, self._joints, p.TORQUE_CONTROL, forces=tau.tolist(), physicsClientId=c
-            )
+            self._motors(p.TORQUE_CONTROL, forces=tau.tolist())
             return
         if self.control_mode == "joint_velocity":
-            p.setJointMotorControlArray(
-                self.body,
-                self._joints,
+            self._motors(
                 p.VELOCITY_CONTROL,
                 targetVelocities=(action * self.max_velocity).tolist(),
                 forces=self.effort.tolist(),
-                physicsClientId=c,
             )
             return
         target = np.array(self.ee_pose()[0]) + action * self.ee_step
