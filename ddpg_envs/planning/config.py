@@ -117,11 +117,8 @@ def spec_for(env_id: str) -> PlannerSpec:
 
 
 def settings_for(spec: PlannerSpec, overrides: Mapping[str, Any]) -> tuple[str, float, dict]:
-    """The planner, horizon (seconds) and other knobs of ``spec`` with ``overrides`` applied.
-
-    The table's knobs belong to its planner: ``overrides={"planner": ...}`` naming another one
-    starts from that planner's own defaults.
-    """
+    """The planner, horizon (seconds) and other knobs of ``spec`` with the ``overrides`` of
+    :func:`make_planner`."""
     kwargs = dict(overrides)
     planner = kwargs.pop("planner", spec.planner)
     if planner == spec.planner:

@@ -60,8 +60,6 @@ class ILQGPlanner(Planner):
             the next step's adaptation).
     """
 
-    name = "ilqg"
-
     def __init__(
         self,
         simulation: Simulation,

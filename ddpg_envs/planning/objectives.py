@@ -129,7 +129,6 @@ class Objective(abc.ABC):
         self.model = model
         self.task = task
         self.n_features = len(self.FEATURES)
-        self.nu = model.nu
         rows = {"qpos": [], "qvel": []}
         cols = {"qpos": [], "qvel": []}
         self._sites = []
@@ -177,10 +176,8 @@ class Objective(abc.ABC):
         ``mj_kinematics`` per state on the scratch ``data``.
         """
         out = np.empty((*states.shape[:-1], self.n_features))
-        if self._qpos_rows.size:
-            out[..., self._qpos_rows] = states[..., self.qpos_offset + self._qpos_cols]
-        if self._qvel_rows.size:
-            out[..., self._qvel_rows] = states[..., self.qvel_offset + self._qvel_cols]
+        out[..., self._qpos_rows] = states[..., self.qpos_offset + self._qpos_cols]
+        out[..., self._qvel_rows] = states[..., self.qvel_offset + self._qvel_cols]
         if self._sites:
             flat_states = states.reshape(-1, states.shape[-1])
             flat_out = out.reshape(-1, self.n_features)

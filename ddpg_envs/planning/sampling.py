@@ -49,8 +49,6 @@ class SamplingPlanner(Planner):
         seed: seed of the planner's own noise generator (episodes are reproducible).
     """
 
-    name = "sampling"
-
     def __init__(
         self,
         simulation: Simulation,

@@ -111,9 +111,9 @@ def score(
         spec = spec_for(env_id)
         env = gym.make(env_id, max_episode_steps=max_steps)  # None: the registered length
         planner = make_planner(env, nthread=threads, **overrides)
-        _, horizon_s, settings = settings_for(spec, overrides)
+        planner_name, horizon_s, settings = settings_for(spec, overrides)
         entry: dict[str, Any] = {
-            "planner": planner.name,
+            "planner": planner_name,
             "horizon_s": horizon_s,
             "horizon_steps": planner.horizon,
             "settings": settings,
@@ -277,9 +277,7 @@ def main(argv: list[str] | None = None) -> int:
         help="random-scores file to update",
     )
     args = parser.parse_args(argv)
-    command = "python -m ddpg_envs.planning " + " ".join(
-        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv)
-    )
+    command = "python -m ddpg_envs.planning " + shlex.join(sys.argv[1:] if argv is None else argv)
 
     if args.command == "show":
         scores = reference_scores(args.scores, include_partial=True)

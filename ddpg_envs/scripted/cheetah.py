@@ -31,9 +31,8 @@ class CheetahGait:
         b_shin, b_foot, f_shin, f_foot = self.phases
         offsets = np.array([0.0, b_shin, b_foot, math.pi, math.pi + f_shin, math.pi + f_foot])
         t = np.arange(steps)[:, None] * CONTROL_TIMESTEP
-        return (self.amplitude * np.sin(2 * math.pi * self.frequency * t + offsets)).astype(
-            np.float32
-        )
+        phase = 2 * math.pi * self.frequency * t + offsets
+        return (self.amplitude * np.sin(phase)).astype(np.float32)
 
 
 #: For ``Cheetah-v0``: about 2 m/s (the distance varies with the start state, 6-21 m in 10 s).

@@ -13,8 +13,7 @@ def damped_least_squares(
 ) -> np.ndarray:
     """Joint-space ``J^T (J J^T + damping^2 I)^-1 v``: the pseudo-inverse of ``J`` applied to ``v``,
     kept bounded near singular poses (``damping`` in the task's units)."""
-    rows = jacobian.shape[0]
-    regularized = jacobian @ jacobian.T + damping**2 * np.eye(rows)
+    regularized = jacobian @ jacobian.T + damping**2 * np.eye(jacobian.shape[0])
     return jacobian.T @ np.linalg.solve(regularized, task_vector)
 
 
