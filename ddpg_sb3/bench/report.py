@@ -358,11 +358,7 @@ def success_lines(
     with_success = sorted(evaluations.dropna(subset=["success_rate"])["env"].unique())
     if not with_success:
         return []
-    final = scores[["algo", "env", "seed", "step"]].merge(
-        evaluations[["algo", "env", "seed", "step", "episodes", "success_rate"]],
-        on=["algo", "env", "seed", "step"],
-        how="left",
-    )
+    final = scores.merge(evaluations, on=["algo", "env", "seed", "step"], how="left")
 
     def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
         cell = cell.sort_values("seed")
@@ -436,21 +432,15 @@ def random_source_text(normalize: Normalizer) -> str:
     sources = normalize.random_source or {e: BASELINES_DIR for e in normalize.random}
     stored = sorted(e for e, s in sources.items() if s != BASELINES_DIR)
     measured = sorted(e for e, s in sources.items() if s == BASELINES_DIR)
-
-    def which(env_ids: list[str]) -> str:
-        return f" for {', '.join(_short(e) for e in env_ids)}"
-
-    parts = []
-    if stored:
-        parts.append(
-            "stored with the package, `ddpg_envs.planning.random_scores()`"
-            + (which(stored) if measured else "")
-        )
-    if measured:
-        parts.append(
-            "measured into `baselines/` of the runs folder" + (which(measured) if stored else "")
-        )
-    return "; ".join(parts)
+    parts = {
+        "stored with the package, `ddpg_envs.planning.random_scores()`": stored,
+        "measured into `baselines/` of the runs folder": measured,
+    }
+    if not (stored and measured):  # one source: no need to say which envs
+        return "".join(text for text, env_ids in parts.items() if env_ids)
+    return "; ".join(
+        f"{text} for {', '.join(_short(e) for e in env_ids)}" for text, env_ids in parts.items()
+    )
 
 
 def normalization_lines(normalize: Normalizer) -> list[str]:

@@ -124,20 +124,12 @@ def normalizer(
     records = random_baselines(env_ids, baselines_dir, baseline_episodes, env_kwargs)
     planner, names = planner_returns(env_ids), planner_names(env_ids)
     best = evaluations.groupby("env")["return"].max()
-    reference, source, label = {}, {}, {}
-    for env_id in env_ids:
-        if env_id in planner:
-            reference[env_id], source[env_id] = planner[env_id], PLANNER
-            label[env_id] = names.get(env_id, PLANNER)
-        else:
-            reference[env_id], source[env_id] = float(best[env_id]), BEST_RUN
-            label[env_id] = BEST_RUN
     return Normalizer(
         random={e: float(r["mean"]) for e, r in records.items()},
-        reference=reference,
-        source=source,
+        reference={e: planner[e] if e in planner else float(best[e]) for e in env_ids},
+        source={e: PLANNER if e in planner else BEST_RUN for e in env_ids},
         random_episodes={e: int(r["episodes"]) for e, r in records.items()},
-        label=label,
+        label={e: names.get(e, PLANNER) if e in planner else BEST_RUN for e in env_ids},
         random_source={e: str(r.get("source", BASELINES_DIR)) for e, r in records.items()},
     )
 
