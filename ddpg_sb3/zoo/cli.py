@@ -20,15 +20,11 @@ Commands:
 Every flag other than the command is passed to rl_zoo3 unchanged; rl_zoo3's ``-h`` lists them.
 """
 
-# The usage message is the docstring above; the commands' code is in ddpg_sb3.zoo.scripts
-# (rl_zoo3's scripts), validation, configs and main_job; ddpg_sb3.zoo.training trains from
-# Python with keyword arguments.
-
 from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ddpg_sb3.zoo import configs, scripts
@@ -95,40 +91,32 @@ def check(argv: Sequence[str]) -> int:
     return status
 
 
-def main(argv: Sequence[str] | None = None) -> None:
-    """Dispatches ``<command> [flags]``."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    commands = (
-        "train",
-        "optimize",
-        "enjoy",
-        "record-video",
-        "check",
-        "generate-configs",
-        "main-job",
-    )
-    if not argv or argv[0] not in commands:
-        print(__doc__)
-        print(f"usage: python -m ddpg_sb3.zoo {{{','.join(commands)}}} [flags]", file=sys.stderr)
-        raise SystemExit(2)
-    command, rest = argv[0], argv[1:]
-    try:
-        if command == "train":
-            scripts.train(rest)
-        elif command == "optimize":
-            scripts.train(["-optimize", *rest])
-        elif command == "enjoy":
-            scripts.enjoy(rest)
-        elif command == "record-video":
-            scripts.record_video(rest)
-        elif command == "check":
-            raise SystemExit(check(rest))
-        elif command == "generate-configs":
-            configs.main(rest)
-        else:
-            from ddpg_sb3.zoo.main_job import main as main_job  # (matplotlib: only here)
+def _main_job(argv: Sequence[str]) -> None:
+    from ddpg_sb3.zoo.main_job import main  # (matplotlib: only here)
 
-            main_job(rest)
+    main(argv)
+
+
+COMMANDS: dict[str, Callable[[list[str]], object]] = {
+    "train": scripts.train,
+    "optimize": lambda rest: scripts.train(["-optimize", *rest]),
+    "enjoy": scripts.enjoy,
+    "record-video": scripts.record_video,
+    "check": lambda rest: sys.exit(check(rest)),
+    "generate-configs": configs.main,
+    "main-job": _main_job,
+}
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Dispatches ``<command> [flags]``; the usage message is the module docstring."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in COMMANDS:
+        print(__doc__)
+        print(f"usage: python -m ddpg_sb3.zoo {{{','.join(COMMANDS)}}} [flags]", file=sys.stderr)
+        raise SystemExit(2)
+    try:
+        COMMANDS[argv[0]](argv[1:])
     except SetupError as exc:
         raise SystemExit(f"error: {exc}") from None
     except ConfigError as exc:

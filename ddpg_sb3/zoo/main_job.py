@@ -30,7 +30,6 @@ import json
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -43,24 +42,15 @@ DEFAULT_ENV = "ddpg_envs/FixedReacher-v0"
 DEFAULT_BUDGET = 40_000
 
 
-def video_size_kwargs(env_id: str, size: int) -> dict[str, Any]:
-    """env_kwargs for ``size`` x ``size`` frames: every ``ddpg_envs`` id takes ``width`` and
-    ``height``; other envs render at their own size."""
-    if not env_id.startswith(NAMESPACE_PREFIX):
-        return {}
-    return {"width": size, "height": size}
-
-
 def final_evaluation(run_dir: Path, n_timesteps: int) -> tuple[list[float], list[int]] | None:
     """Returns and lengths of the training's own last evaluation (rl_zoo3's ``EvalCallback``,
     deterministic episodes on its separately seeded env) when it evaluated the final model."""
     path = run_dir / "evaluations.npz"
-    if not path.is_file():
-        return None
-    data = np.load(path)
-    if len(data["timesteps"]) == 0 or int(data["timesteps"][-1]) != n_timesteps:
-        return None
-    return [float(r) for r in data["results"][-1]], [int(n) for n in data["ep_lengths"][-1]]
+    if path.is_file():
+        data = np.load(path)
+        if len(data["timesteps"]) > 0 and int(data["timesteps"][-1]) == n_timesteps:
+            return [float(r) for r in data["results"][-1]], [int(n) for n in data["ep_lengths"][-1]]
+    return None
 
 
 def main(argv: Sequence[str]) -> None:
@@ -69,9 +59,7 @@ def main(argv: Sequence[str]) -> None:
     parser.add_argument("--env", default=DEFAULT_ENV)
     parser.add_argument("-n", "--n-timesteps", type=int, default=DEFAULT_BUDGET)
     parser.add_argument("-f", "--log-folder", default="logs")
-    parser.add_argument(
-        "-conf", "--conf-file", default=None, help="default: the package's <algo>.yml"
-    )
+    parser.add_argument("-conf", "--conf-file", help="default: the package's <algo>.yml")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-freq", type=int, default=10_000)
     parser.add_argument("--eval-episodes", type=int, default=5)
@@ -101,21 +89,21 @@ def main(argv: Sequence[str]) -> None:
 
     # The last periodic evaluation is of the final model when the budget is a multiple of
     # --eval-freq: no need to pay for a second one.
-    final = final_evaluation(run_dir, args.n_timesteps)
-    if final is None:
-        final = evaluate(run_dir, args.algo, args.env, args.eval_episodes, args.seed + 1)
-    returns, lengths = final
+    returns, lengths = final_evaluation(run_dir, args.n_timesteps) or evaluate(
+        run_dir, args.algo, args.env, args.eval_episodes, args.seed + 1
+    )
     curve = plot_learning_curve(
         run_dir, run_dir / "learning_curve.png", f"{args.algo} on {args.env} (seed {args.seed})"
     )
+    # ddpg_envs ids render at the width and height given to them: a smaller frame is cheaper.
+    ours = args.env.startswith(NAMESPACE_PREFIX)
     video = record_video(
         run_dir,
         args.algo,
         args.env,
         n_steps=args.video_steps,
         seed=args.seed + 2,
-        # Our envs render at a size given to the constructor; a smaller frame is cheaper.
-        env_kwargs=video_size_kwargs(args.env, args.video_size),
+        env_kwargs={"width": args.video_size, "height": args.video_size} if ours else {},
     )
     summary = {
         "algo": args.algo,

@@ -29,9 +29,10 @@ TRACK_INSTALL = 'pip install "ddpg-suite[track]"'
 
 @contextlib.contextmanager
 def _as_script(name: str, argv: Sequence[str]) -> Iterator[list[ZooExperimentManager]]:
-    """Runs the body with ``sys.argv`` as rl_zoo3's script ``name`` would see it and with our
-    experiment manager in ``rl_zoo3.train`` (both restored afterwards, for in-process
-    callers); yields the list of the managers the body makes."""
+    """Runs the body with ``ddpg_paper`` and our ids registered, ``sys.argv`` as rl_zoo3's
+    script ``name`` would see it and our experiment manager in ``rl_zoo3.train`` (both restored
+    afterwards, for in-process callers); yields the list of the managers the body makes."""
+    register()
     made: list[ZooExperimentManager] = []
 
     def manager(*args: Any, **kwargs: Any) -> ZooExperimentManager:
@@ -50,13 +51,14 @@ def _as_script(name: str, argv: Sequence[str]) -> Iterator[list[ZooExperimentMan
 def _preparse(argv: Sequence[str]) -> argparse.Namespace:
     """The few rl_zoo3 flags this layer reads itself; everything else is left to rl_zoo3."""
     parser = argparse.ArgumentParser(add_help=False)
+    parser.add_argument("-h", "--help", action="store_true")
     parser.add_argument("--algo", default="ppo")  # rl_zoo3's default
     parser.add_argument("--env", default="CartPole-v1")
-    parser.add_argument("-conf", "--conf-file", default=None)
+    parser.add_argument("-conf", "--conf-file")
     parser.add_argument("--gym-packages", nargs="+", default=[])
     parser.add_argument("--track", action="store_true")
-    args, _ = parser.parse_known_args(list(argv))
-    return args
+    parser.add_argument("-optimize", "--optimize-hyperparameters", action="store_true")
+    return parser.parse_known_args(argv)[0]
 
 
 def train(argv: Sequence[str]) -> Path | None:
@@ -64,30 +66,24 @@ def train(argv: Sequence[str]) -> Path | None:
     returns the run folder (None for ``-optimize``, which writes reports, not a run, and for
     ``-h``). Raises :class:`~ddpg_sb3.zoo.training.SetupError` and
     :class:`~ddpg_sb3.zoo.validation.ConfigError` before anything is built."""
-    register()
     argv = list(argv)
-    if "-h" in argv or "--help" in argv:
-        with _as_script("rl_zoo3.train", argv):
-            rl_zoo3.train.train()
-        return None
     args = _preparse(argv)
-    if args.track and importlib.util.find_spec("wandb") is None:
-        # rl_zoo3 would fail only after parsing, with a hint at the bare package.
-        raise SetupError(f"--track needs Weights & Biases (wandb): {TRACK_INSTALL}")
-    for module in args.gym_packages:  # their ids must exist before the check
-        __import__(module)
-    config = checked_config(args.algo, args.env, args.conf_file)
-    if args.conf_file is None and config is not None:
-        argv += ["-conf", config]
+    if not args.help:
+        if args.track and importlib.util.find_spec("wandb") is None:
+            # rl_zoo3 would fail only after parsing, with a hint at the bare package.
+            raise SetupError(f"--track needs Weights & Biases (wandb): {TRACK_INSTALL}")
+        for module in args.gym_packages:  # their ids must exist before the check
+            __import__(module)
+        config = checked_config(args.algo, args.env, args.conf_file)
+        if args.conf_file is None and config is not None:
+            argv += ["-conf", config]
     with _as_script("rl_zoo3.train", argv) as managers:
         rl_zoo3.train.train()
-    optimizing = "-optimize" in argv or "--optimize-hyperparameters" in argv
-    return None if optimizing or not managers else Path(managers[-1].save_path)
+    return None if args.optimize_hyperparameters or not managers else Path(managers[-1].save_path)
 
 
 def enjoy(argv: Sequence[str]) -> None:
     """``rl_zoo3.enjoy`` with ``ddpg_paper`` and our ids."""
-    register()
     import rl_zoo3.enjoy
 
     with _as_script("rl_zoo3.enjoy", argv):
@@ -96,6 +92,5 @@ def enjoy(argv: Sequence[str]) -> None:
 
 def record_video(argv: Sequence[str]) -> None:
     """``rl_zoo3.record_video`` (a script without a function) with ``ddpg_paper`` and our ids."""
-    register()
     with _as_script("rl_zoo3.record_video", argv):
         runpy.run_module("rl_zoo3.record_video", run_name="__main__")

@@ -1,14 +1,11 @@
-"""rl_zoo3 training, evaluation and video of this project's runs, as functions.
+"""rl_zoo3 training, evaluation and video of this project's runs, as functions (``python -m
+ddpg_sb3.zoo train`` takes every rl_zoo3 flag instead: :mod:`ddpg_sb3.zoo.scripts`).
 
 :func:`train` builds rl_zoo3's experiment manager (this package's
-:class:`~ddpg_sb3.zoo.manager.ZooExperimentManager`) from its arguments, as ``rl_zoo3.train``
-does from its flags, after registering ``ddpg_paper`` and the ``ddpg_envs`` ids and checking
-the config file (:mod:`ddpg_sb3.zoo.validation`); it returns the run folder, where
-:func:`evaluate` and :func:`record_video` read the final model. ``python -m ddpg_sb3.zoo train``
-takes every rl_zoo3 flag instead: :mod:`ddpg_sb3.zoo.scripts`.
-
-Without ``conf_file``, an id of ours uses the package's ``<algo>.yml``
-(:mod:`ddpg_sb3.zoo.config_files`)::
+:class:`~ddpg_sb3.zoo.manager.ZooExperimentManager`) as ``rl_zoo3.train`` does from its flags,
+after the config check (:func:`checked_config`: without ``conf_file``, an id of ours uses the
+package's ``<algo>.yml``), and returns the run folder, where :func:`evaluate` and
+:func:`record_video` read the final model::
 
     run_dir = train("ddpg_paper", "ddpg_envs/FixedReacher-v0", n_timesteps=40_000, seed=0)
     returns, lengths = evaluate(run_dir, "ddpg_paper", "ddpg_envs/FixedReacher-v0", 5, seed=1)
@@ -37,17 +34,9 @@ from ddpg_sb3.zoo.config_files import CONFIG_DIR, config_file, shipped_algos
 from ddpg_sb3.zoo.manager import ZooExperimentManager
 from ddpg_sb3.zoo.validation import load_config, validate_config
 
-NAMESPACE_PREFIX = configs.NAMESPACE_PREFIX
-
 
 class SetupError(ValueError):
     """A run that cannot start as asked (no config to use, a missing extra), with what to do."""
-
-
-def default_config(algo: str, env_id: str) -> Path | None:
-    """The package's config for ``algo`` when ``env_id`` is one of ours and the file exists."""
-    path = config_file(algo)
-    return path if env_id.startswith(NAMESPACE_PREFIX) and path.is_file() else None
 
 
 def checked_config(algo: str, env_id: str, conf_file: str | Path | None) -> str | None:
@@ -58,29 +47,26 @@ def checked_config(algo: str, env_id: str, conf_file: str | Path | None) -> str 
     Raises :class:`~ddpg_sb3.zoo.validation.ConfigError` listing the file's problems, and
     :class:`SetupError` where an id of ours has no package config to use."""
     register()
-    config = None if conf_file is None else str(conf_file)
-    if config is None:
-        found = default_config(algo, env_id)
-        if found is not None:
-            if env_id not in load_config(found):
-                # rl_zoo3's own error would only say that the file has no entry.
-                reason = configs.unsupported_reason(algo, configs.task_of(env_id))
-                why = f"the {algo} recipe cannot train it ({reason})" if reason else None
-                raise SetupError(
-                    f"{found} has no entry for {env_id}: {why or 'run generate-configs'}; "
-                    "pass -conf FILE"
-                )
-            config = str(found)
-            print(f"Using {config} (no -conf given)")
-        elif env_id.startswith(NAMESPACE_PREFIX):
-            # rl_zoo3 would look in its own hyperparams/, which has no entry for our ids.
+    if conf_file is None and env_id.startswith(configs.NAMESPACE_PREFIX):
+        # rl_zoo3 would look in its own hyperparams/, which has no entry for our ids, and its
+        # error for a file without the entry would not say why.
+        conf_file = config_file(algo)
+        if not conf_file.is_file():
             raise SetupError(
                 f"no -conf given and this package has no config for {algo!r} (it has "
                 f"{', '.join(shipped_algos())} in {CONFIG_DIR}): pass -conf FILE"
             )
-    if config is not None and config.endswith((".yml", ".yaml")):
-        validate_config(config, algo)
-    return config
+        if env_id not in load_config(conf_file):
+            reason = configs.unsupported_reason(algo, configs.task_of(env_id))
+            why = f"the {algo} recipe cannot train it ({reason})" if reason else None
+            raise SetupError(
+                f"{conf_file} has no entry for {env_id}: {why or 'run generate-configs'}; "
+                "pass -conf FILE"
+            )
+        print(f"Using {conf_file} (no -conf given)")
+    if conf_file is not None and str(conf_file).endswith((".yml", ".yaml")):
+        validate_config(conf_file, algo)
+    return None if conf_file is None else str(conf_file)
 
 
 def train(
@@ -188,16 +174,6 @@ def evaluate(
     return [float(r) for r in returns], [int(n) for n in lengths]  # type: ignore[union-attr]
 
 
-def _saved_args(params_dir: Path) -> dict[str, Any]:
-    """The run's ``args.yml`` (its command-line settings), empty where it has none."""
-    path = params_dir / "args.yml"
-    if not path.is_file():
-        return {}
-    with open(path) as f:
-        # rl_zoo3 writes it as a Python OrderedDict and reads it back so.
-        return dict(yaml.load(f, Loader=yaml.UnsafeLoader))
-
-
 def record_video(
     run_dir: Path,
     algo: str,
@@ -218,7 +194,11 @@ def record_video(
     print(f"Loading {model_path}")
     set_random_seed(seed)
     # as rl_zoo3's script: the command line's env_kwargs (args.yml), not the config's
-    saved = _saved_args(run_dir / env_name).get("env_kwargs") or {}
+    saved: dict[str, Any] = {}
+    if (args_path := run_dir / env_name / "args.yml").is_file():
+        with open(args_path) as f:
+            # rl_zoo3 writes it as a Python OrderedDict and reads it back so.
+            saved = yaml.load(f, Loader=yaml.UnsafeLoader).get("env_kwargs") or {}
     env = _run_env(
         run_dir, env_id, seed, {**saved, **(env_kwargs or {}), "render_mode": "rgb_array"}
     )
@@ -251,4 +231,4 @@ def record_video(
     return Path(recorder.video_path)
 
 
-__all__ = ["SetupError", "checked_config", "default_config", "evaluate", "record_video", "train"]
+__all__ = ["SetupError", "checked_config", "evaluate", "record_video", "train"]
