@@ -67,20 +67,7 @@ def parameters(func: Callable[..., Any], skip: AbstractSet[str] = frozenset()) -
                     defaults.setdefault(name, param.default)
         if not open_ended:
             return Parameters(types, open_ended=False, defaults=defaults)
-        if target is object.__init__:
-            break
     return Parameters(types, open_ended=True, defaults=defaults)
-
-
-def env_entry_point(env_id: str) -> Callable[..., Any] | None:
-    """The registered entry point of ``env_id``; None when it is not importable here."""
-    entry_point = gym.spec(env_id).entry_point
-    if not isinstance(entry_point, str):
-        return entry_point
-    try:
-        return load_env_creator(entry_point)
-    except (ImportError, AttributeError):
-        return None
 
 
 def env_parameters(env_id: str) -> Parameters | None:
@@ -88,8 +75,13 @@ def env_parameters(env_id: str) -> Parameters | None:
     registered kwargs; a wrapper's (see the module docstring) merged over its wrapped id's.
     None when the entry point is not importable here."""
     spec = gym.spec(env_id)
-    creator = env_entry_point(env_id)
-    if creator is None:
+    creator = spec.entry_point
+    if isinstance(creator, str):
+        try:
+            creator = load_env_creator(creator)
+        except (ImportError, AttributeError):
+            creator = None
+    if creator is None:  # not importable here, or a vector-only registration
         return None
     found = parameters(creator, skip={"self"})
     found = dataclasses.replace(found, defaults={**found.defaults, **spec.kwargs})

@@ -65,8 +65,7 @@ def noise_mapping_errors(spec: Mapping[str, Any]) -> list[str]:
 def action_noise_from_mapping(spec: Mapping[str, Any], n_actions: int, n_envs: int) -> ActionNoise:
     """The SB3 action noise described by a YAML mapping (see the module docstring); one
     independent process per env, as ``PaperDDPG``'s own default."""
-    errors = noise_mapping_errors(spec)
-    if errors:
+    if errors := noise_mapping_errors(spec):
         raise ValueError(f"action_noise {dict(spec)}: " + "; ".join(errors))
     settings = {**NOISE_KEYS[spec["type"]], **{k: v for k, v in spec.items() if k != "type"}}
     if spec["type"] == OU_NOISE:

@@ -70,9 +70,7 @@ class ZooExperimentManager(ExperimentManager):
 
     def _maybe_normalize(self, env: VecEnv, eval_env: bool) -> VecEnv:
         # rl_zoo3 only looks for the end-of-run <env>/vecnormalize.pkl.
-        stats = (
-            checkpoint_companion(self.trained_agent, "vecnormalize") if self.trained_agent else None
-        )
+        stats = checkpoint_companion(self.trained_agent, "vecnormalize")
         if stats is None:
             return super()._maybe_normalize(env, eval_env)
         print(f"Loading the checkpoint's VecNormalize statistics {stats}")

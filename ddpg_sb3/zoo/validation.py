@@ -24,6 +24,7 @@ Every problem names the file, the entry and the key (:class:`ddpg_sb3.problems.P
 from __future__ import annotations
 
 import collections.abc
+import dataclasses
 import inspect
 import re
 import types
@@ -40,7 +41,7 @@ from stable_baselines3.common.buffers import ReplayBuffer
 
 from ddpg_sb3.problems import Problem, ProblemsError, did_you_mean
 from ddpg_sb3.signatures import Parameters, env_parameters, parameters
-from ddpg_sb3.zoo.algos import ALGO_NAME, OU_NOISE, noise_mapping_errors
+from ddpg_sb3.zoo.algos import ALGO_NAME, NORMAL_NOISE, OU_NOISE, noise_mapping_errors
 from ddpg_sb3.zoo.config_files import TASK_RECIPE_FILES
 
 # Keys rl_zoo3's ExperimentManager consumes itself, with the YAML types it accepts.
@@ -69,21 +70,13 @@ PASSED_BY_ZOO = {
 }
 # The schedule strings rl_zoo3 (and PaperDDPG) turn into linear schedules.
 SCHEDULE_RE = re.compile(r"^lin_[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
-NOISE_TYPES = ("normal", OU_NOISE)
+NOISE_TYPES = (NORMAL_NOISE, OU_NOISE)
 # Entries rl_zoo3 looks up besides env ids.
 SPECIAL_ENTRIES = ("default", "atari")
 # Parameters of these constructors that SB3 fills itself.
-POLICY_POSITIONAL = {"self", "observation_space", "action_space", "lr_schedule"}
-BUFFER_POSITIONAL = {
-    "self",
-    "buffer_size",
-    "observation_space",
-    "action_space",
-    "device",
-    "n_envs",
-    "optimize_memory_usage",
-    "env",
-}
+SPACES = {"self", "observation_space", "action_space"}
+POLICY_POSITIONAL = {*SPACES, "lr_schedule"}
+BUFFER_POSITIONAL = {*SPACES, "buffer_size", "device", "n_envs", "optimize_memory_usage", "env"}
 
 
 class ConfigError(ProblemsError):
@@ -114,16 +107,10 @@ def accepts(tp: Any, value: Any) -> bool:
         return any(accepts(arg, value) for arg in args)
     if origin is typing.Literal:
         return value in args
-    if tp is type(None):
-        return value is None
-    if tp is bool:
-        return isinstance(value, bool)
     if tp is int:
         return isinstance(value, int) and not isinstance(value, bool)
     if tp is float:
         return isinstance(value, (int, float)) and not isinstance(value, bool)
-    if tp is str:
-        return isinstance(value, str)
     if origin is collections.abc.Callable or tp is collections.abc.Callable:
         # A schedule: rl_zoo3 and PaperDDPG read "lin_<initial value>".
         return isinstance(value, str) and SCHEDULE_RE.match(value) is not None
@@ -140,7 +127,7 @@ def accepts(tp: Any, value: Any) -> bool:
             return False
         return len(args) != 2 or all(accepts(args[1], v) for v in value.values())
     if isinstance(tp, type):
-        return isinstance(value, tp)
+        return isinstance(value, tp)  # str, bool, None (NoneType), ...
     return True
 
 
@@ -158,32 +145,27 @@ def _value_problem(tp: Any, value: Any) -> str | None:
 
 
 def _zoo_eval(expression: str) -> Any:
-    """``expression`` evaluated as rl_zoo3 evaluates ``replay_buffer_class`` (in its
-    exp_manager module)."""
+    """``expression`` evaluated as rl_zoo3 evaluates ``replay_buffer_class``."""
     return eval(expression, vars(rl_zoo3.exp_manager))
 
 
+@dataclasses.dataclass
 class _EntryChecker:
     """Checks one entry (a mapping) of one file for one algorithm."""
 
-    def __init__(
-        self,
-        file: str,
-        entry: str,
-        algo: str,
-        algo_class: type[BaseAlgorithm],
-        hyperparams: dict[str, Any],
-    ) -> None:
-        self.file, self.entry, self.algo, self.algo_class = file, entry, algo, algo_class
-        self.hyperparams = hyperparams
-        self.problems: list[Problem] = []
+    file: str
+    entry: str
+    algo: str
+    algo_class: type[BaseAlgorithm]
+    hyperparams: dict[str, Any]
+    problems: list[Problem] = dataclasses.field(default_factory=list)
 
     def problem(self, key: str, message: str) -> None:
         self.problems.append(Problem(self.file, self.entry, key, message))
 
     def check(self) -> list[Problem]:
-        constructor = parameters(self.algo_class, skip={"self", "policy_kwargs"})
-        accepted = {**constructor.types, **ZOO_KEYS}
+        skip = {"self", "policy_kwargs", *PASSED_BY_ZOO}
+        accepted = {**parameters(self.algo_class, skip=skip).types, **ZOO_KEYS}
         for key in REQUIRED_KEYS:
             if key not in self.hyperparams:
                 self.problem(key, "missing (rl_zoo3 needs it)")
@@ -195,7 +177,7 @@ class _EntryChecker:
             elif special is not None:
                 special(value)
             elif key not in accepted:
-                hint = did_you_mean(key, sorted(set(accepted) - set(PASSED_BY_ZOO) - {"self"}))
+                hint = did_you_mean(key, accepted)
                 self.problem(key, f"unknown key for {self.algo} ({self.algo_class.__name__}){hint}")
             elif (problem := _value_problem(accepted[key], value)) is not None:
                 self.problem(key, problem)
@@ -204,14 +186,12 @@ class _EntryChecker:
         return self.problems
 
     def resolve_policy(self, name: str) -> type | None:
-        if name in self.algo_class.policy_aliases:
-            return self.algo_class.policy_aliases[name]
-        if "." in name:
-            try:
-                return get_class_by_name(name)
-            except (ImportError, AttributeError, ValueError):
-                return None
-        return None
+        if "." not in name:
+            return self.algo_class.policy_aliases.get(name)
+        try:
+            return get_class_by_name(name)
+        except (ImportError, AttributeError, ValueError):
+            return None
 
     def check_policy(self, value: Any) -> None:
         if not isinstance(value, str):
@@ -229,7 +209,7 @@ class _EntryChecker:
         policy = self.resolve_policy(name) if isinstance(name, str) else None
         accepted = None if policy is None else parameters(policy, skip=POLICY_POSITIONAL)
         note = " (write a YAML mapping, not a string to eval)"
-        self.check_kwargs("policy_kwargs", value, accepted, getattr(policy, "__name__", ""), note)
+        self._check_kwargs("policy_kwargs", value, accepted, getattr(policy, "__name__", ""), note)
 
     def check_replay_buffer_class(self, value: Any) -> None:
         if not isinstance(value, str):
@@ -250,13 +230,13 @@ class _EntryChecker:
         except Exception:  # reported by check_replay_buffer_class
             buffer = None
         accepted = parameters(buffer, skip=BUFFER_POSITIONAL) if isinstance(buffer, type) else None
-        self.check_kwargs("replay_buffer_kwargs", value, accepted, getattr(buffer, "__name__", ""))
+        self._check_kwargs("replay_buffer_kwargs", value, accepted, getattr(buffer, "__name__", ""))
 
     def check_env_kwargs(self, value: Any) -> None:
         accepted = env_parameters(self.entry) if self.entry in gym.registry else None
-        self.check_kwargs("env_kwargs", value, accepted, self.entry)
+        self._check_kwargs("env_kwargs", value, accepted, self.entry)
 
-    def check_kwargs(
+    def _check_kwargs(
         self, key: str, value: Any, accepted: Parameters | None, owner: str, note: str = ""
     ) -> None:
         """A mapping of keyword arguments for ``owner``, whose parameters are ``accepted``
@@ -316,8 +296,7 @@ def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Prob
 
 def load_config(path: str | Path) -> dict[str, Any]:
     """The entries of a zoo YAML file."""
-    with open(path) as f:
-        data = yaml.safe_load(f)
+    data = yaml.safe_load(Path(path).read_text())
     if not isinstance(data, dict):
         raise ConfigError(
             [Problem(str(path), "-", "-", "the file must be a mapping of env ids to entries")]
@@ -347,17 +326,3 @@ def algo_of(path: str | Path) -> str:
     ``ddpg_armreacher.yml`` -> ``ddpg_paper``: see ``config_files.TASK_RECIPE_FILES``)."""
     stem = Path(path).stem
     return TASK_RECIPE_FILES.get(stem, stem)
-
-
-__all__ = [
-    "ConfigError",
-    "Parameters",
-    "Problem",
-    "accepts",
-    "algo_of",
-    "check_entry",
-    "env_parameters",
-    "load_config",
-    "parameters",
-    "validate_config",
-]
