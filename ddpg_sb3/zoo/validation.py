@@ -295,8 +295,11 @@ def check_entry(file: str, entry: str, hyperparams: Any, algo: str) -> list[Prob
 
 
 def load_config(path: str | Path) -> dict[str, Any]:
-    """The entries of a zoo YAML file."""
-    data = yaml.safe_load(Path(path).read_text())
+    """The entries of a zoo YAML file; :class:`ConfigError` when it cannot be read as one."""
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError([Problem(str(path), "-", "-", f"cannot read the file: {exc}")]) from None
     if not isinstance(data, dict):
         raise ConfigError(
             [Problem(str(path), "-", "-", "the file must be a mapping of env ids to entries")]
@@ -310,7 +313,8 @@ def validate_config(
     """Checks every entry of the zoo YAML file ``path`` (or only ``entries``) for ``algo``;
     returns the entries, raises :class:`ConfigError` listing every problem."""
     if algo not in ALGOS:
-        raise ValueError(f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}")
+        message = f"unknown algorithm {algo!r}; known: {sorted(ALGOS)}{did_you_mean(algo, ALGOS)}"
+        raise ConfigError([Problem(str(path), "-", "-", message)])
     data = load_config(path)
     problems: list[Problem] = []
     for entry, hyperparams in data.items():

@@ -188,3 +188,25 @@ def test_cli_stops_before_training(tmp_path: Path) -> None:
     assert "did you mean 'gamma'" in result.stderr
     assert "Traceback" not in result.stderr
     assert not logs.exists()  # rl_zoo3 never started: no run folder, no env, no model
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["check", "--algo", "tdd3", "FILE"], "unknown algorithm 'tdd3'"),
+        (["train", "--algo", ALGO_NAME, "--env", ENV, "-conf", "MISSING"], "cannot read the file"),
+    ],
+)
+def test_cli_bad_algorithm_or_file_is_named(tmp_path: Path, args: list[str], message: str) -> None:
+    path = write(tmp_path, f"{ENV}:\n  n_timesteps: 1000\n  policy: PaperMlpPolicy\n")
+    args = [{"FILE": str(path), "MISSING": str(tmp_path / "none.yml")}.get(a, a) for a in args]
+    result = subprocess.run(
+        [sys.executable, "-m", "ddpg_sb3.zoo", *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode != 0
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr
