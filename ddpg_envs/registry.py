@@ -87,6 +87,10 @@ class EnvEntry:
 
 
 _CARTPOLE = "ddpg_envs.mujoco.cartpole:CartpoleEnv"
+_REACHER = "ddpg_envs.mujoco.reacher:ReacherEnv"
+_CHEETAH = "ddpg_envs.mujoco.cheetah:CheetahEnv"
+_GRIPPER = "ddpg_envs.mujoco.gripper:GripperEnv"
+_JENGA = "ddpg_envs.bullet.jenga:JengaEnv"
 
 ENV_TABLE: tuple[EnvEntry, ...] = (
     EnvEntry(
@@ -107,52 +111,18 @@ ENV_TABLE: tuple[EnvEntry, ...] = (
     EnvEntry("CartpoleBalanceSparse-v0", _CARTPOLE, 1000, {"swing_up": False, "sparse": True}),
     # MuJoCo task suite (ddpg_envs/mujoco): the other low-dimensional rows of the paper's
     # Table 1. Variants are kwargs of one env class each.
+    EnvEntry("Reacher-v0", _REACHER, 1000, {"random_target": True}, paper_task="reacher"),
     EnvEntry(
-        "Reacher-v0",
-        "ddpg_envs.mujoco.reacher:ReacherEnv",
-        1000,
-        {"random_target": True},
-        paper_task="reacher",
+        "FixedReacher-v0", _REACHER, 1000, {"random_target": False}, paper_task="fixedReacher"
     ),
-    EnvEntry(
-        "FixedReacher-v0",
-        "ddpg_envs.mujoco.reacher:ReacherEnv",
-        1000,
-        {"random_target": False},
-        paper_task="fixedReacher",
-    ),
-    EnvEntry(
-        "Cheetah-v0",
-        "ddpg_envs.mujoco.cheetah:CheetahEnv",
-        1000,
-        {"stiff_joints": True},
-        paper_task="cheetah",
-    ),
-    EnvEntry(
-        "HardCheetah-v0",
-        "ddpg_envs.mujoco.cheetah:CheetahEnv",
-        1000,
-        {"stiff_joints": False},
-        paper_task="hardCheetah",
-    ),
+    EnvEntry("Cheetah-v0", _CHEETAH, 1000, {"stiff_joints": True}, paper_task="cheetah"),
+    EnvEntry("HardCheetah-v0", _CHEETAH, 1000, {"stiff_joints": False}, paper_task="hardCheetah"),
     EnvEntry("Walker-v0", "ddpg_envs.mujoco.walker:WalkerEnv", 1000, paper_task="walker2d"),
     # The 20-arm Reacher of the Udacity Deep Reinforcement Learning Nanodegree (not in Table 1);
     # make_vec(..., num_envs=20) for the 20-arm version.
     EnvEntry("ArmReacher-v0", "ddpg_envs.mujoco.arm_reacher:ArmReacherEnv", 1000),
-    EnvEntry(
-        "Gripper-v0",
-        "ddpg_envs.mujoco.gripper:GripperEnv",
-        1000,
-        {"randomize": False},
-        paper_task="gripper",
-    ),
-    EnvEntry(
-        "GripperRandom-v0",
-        "ddpg_envs.mujoco.gripper:GripperEnv",
-        1000,
-        {"randomize": True},
-        paper_task="gripperRandom",
-    ),
+    EnvEntry("Gripper-v0", _GRIPPER, 1000, {"randomize": False}, paper_task="gripper"),
+    EnvEntry("GripperRandom-v0", _GRIPPER, 1000, {"randomize": True}, paper_task="gripperRandom"),
     # GripperRandom in gymnasium-robotics' goal-conditioned form (Dict obs), for HER. Its pixel
     # version does not draw the target: the goal is the desired_goal vector, which HER relabels.
     EnvEntry(
@@ -169,20 +139,8 @@ ENV_TABLE: tuple[EnvEntry, ...] = (
     # JengaPlace-v0 is goal-conditioned for HER and uses ee_delta control, the mode users train
     # first; 600 steps = 10 simulated seconds, time to reach, push and settle at ~0.45 m/s. Its
     # goal is never drawn, so its pixel version needs no pixel_kwargs.
-    EnvEntry(
-        "Jenga-v0",
-        "ddpg_envs.bullet.jenga:JengaEnv",
-        3000,
-        {"target": "middle"},
-        simulator="bullet",
-    ),
-    EnvEntry(
-        "JengaTarget-v0",
-        "ddpg_envs.bullet.jenga:JengaEnv",
-        3000,
-        {"target": "random"},
-        simulator="bullet",
-    ),
+    EnvEntry("Jenga-v0", _JENGA, 3000, {"target": "middle"}, simulator="bullet"),
+    EnvEntry("JengaTarget-v0", _JENGA, 3000, {"target": "random"}, simulator="bullet"),
     EnvEntry(
         "JengaPlace-v0",
         "ddpg_envs.bullet.jenga:JengaPlaceEnv",

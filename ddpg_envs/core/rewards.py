@@ -101,18 +101,10 @@ def tolerance(
     Returns:
         A float for scalar input, else an array of the shape of ``x``, with values in [0, 1].
     """
-    bounds = (float(bounds[0]), float(bounds[1]))
-    _check_arguments(bounds, margin, sigmoid, value_at_margin)
-    lower, upper = bounds
     if isinstance(x, (float, int)) or np.ndim(x) == 0:
-        xf = float(x)
-        if lower <= xf <= upper:
-            return 1.0
-        if margin == 0.0:
-            return 0.0
-        distance = (lower - xf if xf < lower else xf - upper) / margin
-        return decay_function(sigmoid, value_at_margin)(distance)
-
+        return Tolerance(bounds, margin, sigmoid, value_at_margin)(float(x))
+    lower, upper = float(bounds[0]), float(bounds[1])
+    _check_arguments((lower, upper), margin, sigmoid, value_at_margin)
     xa = np.asarray(x, dtype=np.float64)
     inside = (lower <= xa) & (xa <= upper)
     if margin == 0.0:

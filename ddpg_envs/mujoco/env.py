@@ -99,10 +99,8 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         self.metadata = {**self.metadata, "render_fps": round(1.0 / task.control_timestep)}
 
-        nu = physics.model.nu
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(nu,), dtype=np.float32)
-        obs_size = task.observation(physics).shape[0]
-        self.observation_space = observation_box(obs_size)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(physics.model.nu,), dtype=np.float32)
+        self.observation_space = observation_box(task.observation(physics).shape[0])
         self._check_action = ActionChecker(self.action_space, type(self).__name__)
 
         self.render_mode = render_mode
@@ -204,17 +202,13 @@ class MujocoTaskEnv(gym.Env[np.ndarray, np.ndarray]):
             camera: camera name or id; ``None`` uses the env's ``camera`` argument.
             out: an optional C-contiguous ``(height, width, 3)`` uint8 array to draw into.
         """
-        camera = self._camera if camera is None else camera
+        wanted = (width, height, self._camera if camera is None else camera)
         renderer = self._pixel_renderer
-        if renderer is None or (renderer.width, renderer.height, renderer.requested_camera) != (
-            width,
-            height,
-            camera,
-        ):
+        if renderer is None or renderer.requested != wanted:
             if renderer is not None:
                 renderer.close()
                 self._pixel_renderer = None
-            renderer = OffscreenRenderer(self.physics.model, width, height, camera, fast=True)
+            renderer = OffscreenRenderer(self.physics.model, *wanted, fast=True)
             self._pixel_renderer = renderer
         return renderer.render(self.physics.data, out=out)
 

@@ -46,12 +46,10 @@ def _load(names: tuple[str, ...]) -> ctypes.CDLL | None:
         except OSError:
             continue
     found = ctypes.util.find_library(names[0].removeprefix("lib").split(".so")[0])
-    if found:
-        try:
-            return ctypes.CDLL(found)
-        except OSError:
-            return None
-    return None
+    try:
+        return ctypes.CDLL(found) if found else None
+    except OSError:
+        return None
 
 
 def egl_works() -> bool:
@@ -106,9 +104,8 @@ def select_backend(environ: dict[str, str] | os._Environ = os.environ) -> str:
         return "unknown"
     for name, works in _PROBES.items():
         if works():
-            if name in ("egl", "osmesa"):
-                # PyOpenGL must load the same platform as MuJoCo's context, or it fails.
-                environ.setdefault("PYOPENGL_PLATFORM", name)
+            # PyOpenGL must load the same platform as MuJoCo's context, or it fails.
+            environ.setdefault("PYOPENGL_PLATFORM", name)
             environ["MUJOCO_GL"] = name
             return name
     environ["MUJOCO_GL"] = _DISABLED

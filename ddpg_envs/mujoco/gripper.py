@@ -64,20 +64,19 @@ class Gripper(Task):
 
     def bind(self, physics: Physics) -> None:
         model, data = physics.model, physics.data
-        self._arm_q = [physics.joint_qpos_address(j) for j in ARM_JOINTS]
-        self._arm_v = [physics.joint_dof_address(j) for j in ARM_JOINTS]
-        self._obj_q = physics.joint_qpos_address("object_x")  # x, z, pitch follow
-        self._obj_v = physics.joint_dof_address("object_x")
-        self._obj_origin = model.body("object").pos.copy()
-        self._obj_origin_x = float(self._obj_origin[0])
-        self._obj_origin_z = float(self._obj_origin[2])
         # The five arm joints are consecutive in qpos and qvel (the model declares them so):
         # one slice copy each in observation().
-        for addresses in (self._arm_q, self._arm_v):
+        arm = []
+        for address in (physics.joint_qpos_address, physics.joint_dof_address):
+            addresses = [address(j) for j in ARM_JOINTS]
             if addresses != list(range(addresses[0], addresses[0] + len(ARM_JOINTS))):
                 raise ValueError(f"gripper model: arm joints not consecutive: {addresses}")
-        self._arm_q_slice = slice(self._arm_q[0], self._arm_q[0] + len(ARM_JOINTS))
-        self._arm_v_slice = slice(self._arm_v[0], self._arm_v[0] + len(ARM_JOINTS))
+            arm.append(slice(addresses[0], addresses[0] + len(ARM_JOINTS)))
+        self._arm_q, self._arm_v = arm
+        self._obj_q = physics.joint_qpos_address("object_x")  # x, z, pitch follow
+        self._obj_v = physics.joint_dof_address("object_x")
+        origin = model.body("object").pos
+        self._obj_origin_x, self._obj_origin_z = float(origin[0]), float(origin[2])
         self._mocap = int(model.body_mocapid[physics.body_id("target")])
         self._target = data.mocap_pos[self._mocap]  # live views
         self._grasp = data.site_xpos[physics.site_id("grasp")]
@@ -94,10 +93,9 @@ class Gripper(Task):
         else:
             angles = rng.uniform(-FIXED_ARM_NOISE, FIXED_ARM_NOISE, 3)
             object_xz, target = FIXED_OBJECT, FIXED_TARGET
-        for address, angle in zip(self._arm_q[:3], angles, strict=True):
-            qpos[address] = angle
-        qpos[self._obj_q] = object_xz[0] - self._obj_origin[0]
-        qpos[self._obj_q + 1] = object_xz[1] - self._obj_origin[2]
+        qpos[self._arm_q.start : self._arm_q.start + 3] = angles
+        qpos[self._obj_q] = object_xz[0] - self._obj_origin_x
+        qpos[self._obj_q + 1] = object_xz[1] - self._obj_origin_z
         self._target[:] = (target[0], 0.0, target[1])
 
     def after_step(self, physics: Physics) -> None:
@@ -106,13 +104,7 @@ class Gripper(Task):
     def object_position(self, physics: Physics) -> tuple[float, float]:
         """(x, z) of the payload's centre."""
         qpos = physics.data.qpos
-        return (
-            float(qpos[self._obj_q]) + self._obj_origin[0],
-            float(qpos[self._obj_q + 1]) + self._obj_origin[2],
-        )
-
-    def target_position(self, physics: Physics) -> tuple[float, float]:
-        return float(self._target[0]), float(self._target[2])
+        return qpos[self._obj_q] + self._obj_origin_x, qpos[self._obj_q + 1] + self._obj_origin_z
 
     def grasp_position(self, physics: Physics) -> tuple[float, float]:
         return float(self._grasp[0]), float(self._grasp[2])
@@ -121,8 +113,8 @@ class Gripper(Task):
         qpos, qvel = physics.data.qpos, physics.data.qvel
         grasp, target, q, v = self._grasp, self._target, self._obj_q, self._obj_v
         obs = np.empty(21)
-        obs[0:5] = qpos[self._arm_q_slice]
-        obs[5:10] = qvel[self._arm_v_slice]
+        obs[0:5] = qpos[self._arm_q]
+        obs[5:10] = qvel[self._arm_v]
         obs[10] = grasp[0]
         obs[11] = grasp[2]
         obs[12] = qpos[q] + self._obj_origin_x
@@ -136,9 +128,7 @@ class Gripper(Task):
         return obs
 
     def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
-        qpos = physics.data.qpos
-        obj_x = qpos[self._obj_q] + self._obj_origin_x
-        obj_z = qpos[self._obj_q + 1] + self._obj_origin_z
+        obj_x, obj_z = self.object_position(physics)
         grasp, target = self._grasp, self._target
         reach = self._reach(math.hypot(grasp[0] - obj_x, grasp[2] - obj_z))
         place = self._place(math.hypot(target[0] - obj_x, target[2] - obj_z))
@@ -149,8 +139,8 @@ class Gripper(Task):
     def success(self, physics: Physics) -> bool:
         """The payload's centre is within :data:`TARGET_RADIUS` of the target."""
         obj_x, obj_z = self.object_position(physics)
-        target_x, target_z = self.target_position(physics)
-        return math.hypot(target_x - obj_x, target_z - obj_z) <= TARGET_RADIUS
+        target = self._target
+        return math.hypot(target[0] - obj_x, target[2] - obj_z) <= TARGET_RADIUS
 
 
 def arm_clearance(angles) -> float:
@@ -237,12 +227,15 @@ class GripperEnv(MujocoTaskEnv):
         super().__init__(Physics.from_asset("gripper.xml"), task, camera=camera, **render)
 
 
-#: Entries of the flat observation that form GripperGoal's ``observation``: everything but the
-#: target, which is the ``desired_goal`` (HER relabels it, so it must not hide in the state).
-GOAL_OBSERVATION = slice(0, 19)
-ACHIEVED_GOAL = slice(12, 14)  # the box's centre x, z
+#: The entries of the flat observation under each key of GripperGoal's: ``observation`` is
+#: everything but the target, which is the ``desired_goal`` (HER relabels it, so it must not
+#: hide in the state); ``achieved_goal`` is the box's centre x, z.
+GOAL_SLICES = {
+    "observation": slice(0, 19),
+    "achieved_goal": slice(12, 14),
+    "desired_goal": slice(19, 21),
+}
 HIDDEN_GROUP = 5  # a visual group that MuJoCo's default options do not draw
-DESIRED_GOAL = slice(19, 21)  # the target x, z
 
 
 class GripperGoalEnv(GripperEnv):
@@ -304,20 +297,12 @@ class GripperGoalEnv(GripperEnv):
             model.geom_group[model.geom("target").id] = HIDDEN_GROUP
             model.site_group[self.physics.site_id("target")] = HIDDEN_GROUP
         self.observation_space = spaces.Dict(
-            {
-                "observation": observation_box(GOAL_OBSERVATION.stop - GOAL_OBSERVATION.start),
-                "achieved_goal": observation_box(2),
-                "desired_goal": observation_box(2),
-            }
+            {key: observation_box(part.stop - part.start) for key, part in GOAL_SLICES.items()}
         )
 
     @staticmethod
     def _split(flat: np.ndarray) -> dict[str, np.ndarray]:
-        return {
-            "observation": flat[GOAL_OBSERVATION].copy(),
-            "achieved_goal": flat[ACHIEVED_GOAL].copy(),
-            "desired_goal": flat[DESIRED_GOAL].copy(),
-        }
+        return {key: flat[part].copy() for key, part in GOAL_SLICES.items()}
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None

@@ -5,13 +5,15 @@ lights, shadows, reflections and multisampling. ``fast=True`` (for pixel observa
 those off: on a software rasterizer the 4096 shadow map alone costs about 50x (about 20 instead
 of over 1000 frames/s at 64x64).
 Fast contexts also get an offscreen buffer of the image size, coarse floor grids and a
-coarse tessellation of round shapes (:class:`_FastContextSettings`). Images are rendered
+coarse tessellation of round shapes (:func:`_fast_context_settings`). Images are rendered
 directly at the requested size, never rendered large and resized.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -41,7 +43,7 @@ FAST_SLICES = 12
 FAST_STACKS = 6
 FAST_QUADS = 1
 
-# The ``model.vis`` settings (group, name) that apply() changes and restore() puts back.
+# The ``model.vis`` settings (group, name) that _fast_context_settings changes and puts back.
 _CONTEXT_SETTINGS = (
     ("quality", "offsamples"),
     ("quality", "shadowsize"),
@@ -53,41 +55,34 @@ _CONTEXT_SETTINGS = (
 )
 
 
-class _FastContextSettings:
-    """Model settings read only when a GL context is made, swapped for the fast ones.
+@contextlib.contextmanager
+def _fast_context_settings(model: mujoco.MjModel, width: int, height: int) -> Iterator[None]:
+    """Swaps the model settings read only when a GL context is made for the fast ones.
 
     No multisampling and no shadow map; an offscreen buffer of the target size instead of the
     model's (e.g. 1280x1280), which a software rasterizer would allocate and clear every frame;
     coarse plane grids (:data:`FAST_PLANE_CELLS`) and tessellation (:data:`FAST_SLICES`,
-    :data:`FAST_STACKS`, :data:`FAST_QUADS`). :meth:`restore` puts the model back.
+    :data:`FAST_STACKS`, :data:`FAST_QUADS`). The model is put back on leaving the block: it is
+    shared with physics and the env's full-quality video renderer.
     """
-
-    def __init__(self, model: mujoco.MjModel, width: int, height: int) -> None:
-        self.model, self.width, self.height = model, width, height
-        vis = model.vis
-        self._saved = [getattr(getattr(vis, group), name) for group, name in _CONTEXT_SETTINGS]
-        self._planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
-        self._plane_spacing = model.geom_size[self._planes, 2].copy()
-
-    def apply(self) -> None:
-        vis = self.model.vis
-        vis.quality.offsamples = 0
-        vis.quality.shadowsize = 0
-        vis.quality.numslices = min(vis.quality.numslices, FAST_SLICES)
-        vis.quality.numstacks = min(vis.quality.numstacks, FAST_STACKS)
-        vis.quality.numquads = min(vis.quality.numquads, FAST_QUADS)
-        vis.global_.offwidth, vis.global_.offheight = self.width, self.height
-        sizes = self.model.geom_size[self._planes]
-        longer_side = 2.0 * sizes[:, :2].max(axis=1)  # 0 for an infinite plane: left as it is
-        self.model.geom_size[self._planes, 2] = np.maximum(
-            self._plane_spacing, longer_side / FAST_PLANE_CELLS
-        )
-
-    def restore(self) -> None:
-        vis = self.model.vis
-        for (group, name), value in zip(_CONTEXT_SETTINGS, self._saved, strict=True):
+    vis = model.vis
+    saved = [getattr(getattr(vis, group), name) for group, name in _CONTEXT_SETTINGS]
+    planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+    plane_spacing = model.geom_size[planes, 2].copy()
+    vis.quality.offsamples = 0
+    vis.quality.shadowsize = 0
+    vis.quality.numslices = min(vis.quality.numslices, FAST_SLICES)
+    vis.quality.numstacks = min(vis.quality.numstacks, FAST_STACKS)
+    vis.quality.numquads = min(vis.quality.numquads, FAST_QUADS)
+    vis.global_.offwidth, vis.global_.offheight = width, height
+    longer_side = 2.0 * model.geom_size[planes, :2].max(axis=1)  # 0 for an infinite plane: kept
+    model.geom_size[planes, 2] = np.maximum(plane_spacing, longer_side / FAST_PLANE_CELLS)
+    try:
+        yield
+    finally:
+        for (group, name), value in zip(_CONTEXT_SETTINGS, saved, strict=True):
             setattr(getattr(vis, group), name, value)
-        self.model.geom_size[self._planes, 2] = self._plane_spacing
+        model.geom_size[planes, 2] = plane_spacing
 
 
 def resolve_camera(model: mujoco.MjModel, camera: int | str | None) -> int:
@@ -143,23 +138,22 @@ class OffscreenRenderer:
         self.model = model
         self.width = int(width)
         self.height = int(height)
-        self.requested_camera = camera
+        self.requested = (self.width, self.height, camera)  # camera as given, for reuse checks
         self.camera_id = resolve_camera(model, camera)
         self.fast = fast
         self._renderer: mujoco.Renderer | None = None
 
     def _make_renderer(self) -> mujoco.Renderer:
-        settings = _FastContextSettings(self.model, self.width, self.height) if self.fast else None
-        if settings is not None:
-            settings.apply()
-        try:
-            renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
-        except Exception as exc:  # the GL stack raises many types; all mean "cannot render"
-            raise render_error(exc) from exc
-        finally:
-            if settings is not None:
-                # The model is shared with physics and the env's full-quality video renderer.
-                settings.restore()
+        fast_settings = (
+            _fast_context_settings(self.model, self.width, self.height)
+            if self.fast
+            else contextlib.nullcontext()
+        )
+        with fast_settings:
+            try:
+                renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
+            except Exception as exc:  # the GL stack raises many types; all mean "cannot render"
+                raise render_error(exc) from exc
         if self.fast:
             for flag in _FAST_OFF_FLAGS:
                 renderer.scene.flags[flag] = 0

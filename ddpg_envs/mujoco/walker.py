@@ -84,10 +84,6 @@ class Walker(Task):
         obs[0] += self._z0  # root z offset -> torso height above the floor
         return obs
 
-    def fallen(self, physics: Physics) -> bool:
-        """The torso is below :data:`FALL_HEIGHT` or pitched beyond :data:`FALL_PITCH`."""
-        return _fallen(self.torso_height(physics), self.torso_pitch(physics))
-
     def reward(self, physics: Physics, action: np.ndarray) -> tuple[float, dict[str, float]]:
         height, pitch = self.torso_height(physics), self.torso_pitch(physics)
         standing = self._standing(height)
@@ -106,7 +102,8 @@ class Walker(Task):
         return stand * (5.0 * move + 1.0) / 6.0 * control + penalty, terms
 
     def terminated(self, physics: Physics) -> bool:
-        return self.fallen(physics)
+        """A fall: the torso is below :data:`FALL_HEIGHT` or pitched beyond :data:`FALL_PITCH`."""
+        return _fallen(self.torso_height(physics), self.torso_pitch(physics))
 
 
 def _fallen(height: float, pitch: float) -> bool:

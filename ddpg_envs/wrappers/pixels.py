@@ -184,21 +184,8 @@ class PixelObservation(ActionRepeat):
 
         pixel_space = spaces.Box(0, 255, (repeat * self.channels, height, width), dtype=np.uint8)
         self.pixel_space = pixel_space
-        if self.goal_conditioned:
-            goal_spaces = {
-                GOAL_OBSERVATION_KEY: pixel_space,
-                ACHIEVED_GOAL_KEY: env.observation_space[ACHIEVED_GOAL_KEY],
-                DESIRED_GOAL_KEY: env.observation_space[DESIRED_GOAL_KEY],
-            }
-            if self.keep_state:
-                goal_spaces[STATE_KEY] = env.observation_space[GOAL_OBSERVATION_KEY]
-            self.observation_space = spaces.Dict(goal_spaces)
-        elif self.keep_state:
-            self.observation_space = spaces.Dict(
-                {PIXELS_KEY: pixel_space, STATE_KEY: env.observation_space}
-            )
-        else:
-            self.observation_space = pixel_space
+        space = self._compose(pixel_space, env.observation_space)
+        self.observation_space = spaces.Dict(space) if isinstance(space, dict) else space
         self._scratch = np.empty((height, width, RGB_CHANNELS), dtype=np.uint8)
         self._pixels: np.ndarray | None = None
         self._filled = 0
@@ -253,17 +240,22 @@ class PixelObservation(ActionRepeat):
             last = pixels[c * (filled - 1) : c * filled]
             pixels[c * filled :] = np.tile(last, (self.repeat - filled, 1, 1))
         self._pixels = None
+        return self._compose(pixels, obs)
+
+    def _compose(self, pixels: Any, state: Any) -> Any:
+        """The agent's observation from the stacked frames and the wrapped env's observation;
+        given their spaces instead, the parts of the wrapper's space."""
         if self.goal_conditioned:
             goal_obs = {
                 GOAL_OBSERVATION_KEY: pixels,
-                ACHIEVED_GOAL_KEY: obs[ACHIEVED_GOAL_KEY],
-                DESIRED_GOAL_KEY: obs[DESIRED_GOAL_KEY],
+                ACHIEVED_GOAL_KEY: state[ACHIEVED_GOAL_KEY],
+                DESIRED_GOAL_KEY: state[DESIRED_GOAL_KEY],
             }
             if self.keep_state:
-                goal_obs[STATE_KEY] = obs[GOAL_OBSERVATION_KEY]
+                goal_obs[STATE_KEY] = state[GOAL_OBSERVATION_KEY]
             return goal_obs
         if self.keep_state:
-            return {PIXELS_KEY: pixels, STATE_KEY: obs}
+            return {PIXELS_KEY: pixels, STATE_KEY: state}
         return pixels
 
 
@@ -312,14 +304,7 @@ def make_pixel_env(
     # The outer gym.make checks the pixel env; checking the task again here would only repeat.
     env = gym.make(env_id, disable_env_checker=True, **env_kwargs)
     try:
-        return PixelObservation(
-            env,
-            repeat=repeat,
-            size=size,
-            camera=camera,
-            grayscale=grayscale,
-            keep_state=keep_state,
-        )
+        return PixelObservation(env, repeat, size, camera, grayscale, keep_state)
     except Exception:
         env.close()
         raise
