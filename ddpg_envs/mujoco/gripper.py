@@ -67,8 +67,8 @@ class Gripper(Task):
         # The five arm joints are consecutive in qpos and qvel (the model declares them so):
         # one slice copy each in observation().
         arm = []
-        for address in (physics.joint_qpos_address, physics.joint_dof_address):
-            addresses = [address(j) for j in ARM_JOINTS]
+        for address_of in (physics.joint_qpos_address, physics.joint_dof_address):
+            addresses = [address_of(j) for j in ARM_JOINTS]
             if addresses != list(range(addresses[0], addresses[0] + len(ARM_JOINTS))):
                 raise ValueError(f"gripper model: arm joints not consecutive: {addresses}")
             arm.append(slice(addresses[0], addresses[0] + len(ARM_JOINTS)))
