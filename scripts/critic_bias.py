@@ -1,10 +1,10 @@
-"""How far a trained PaperDDPG critic's Q(s, mu(s)) is from the return its actor really gets,
-from a harness run folder's latest checkpoint (the overestimation that TD3's twin critics
-address).
+"""How far a trained critic's Q(s, mu(s)) is from the return its actor really gets, from a
+harness run folder's latest checkpoint of ``ddpg_paper``, DDPG or TD3 (the overestimation that
+TD3's twin critics address; for TD3, the first critic).
 
 Runs ``--episodes`` deterministic episodes of the checkpoint's policy on the run's env (seeded
 with the run's evaluation seed). At each step it compares the critic's estimate Q(s_t, mu(s_t))
-(the online critic in evaluation mode, divided by the run's ``reward_scale``) with the
+(the online critic in evaluation mode, divided by ``PaperDDPG``'s ``reward_scale``) with the
 discounted return that followed, G_t = sum_k gamma^k r_{t+k}. Only the steps at least
 ``--tail`` steps before the episode's end are counted: the return after a time limit is
 missing from G_t, and gamma^300 = 0.05 for gamma = 0.99. It prints, per run, the mean of Q, of
@@ -22,11 +22,12 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch as th
+from rl_zoo3.utils import ALGOS
 
 import ddpg_envs  # noqa: F401  (registers the ids)
 from ddpg_sb3.bench.spec import RunConfig
 from ddpg_sb3.bench.store import RunStore
-from ddpg_sb3.ddpg import PaperDDPG
+from ddpg_sb3.zoo.algos import register
 
 TAIL = 300  # steps before an episode's end left out: gamma^300 = 0.05 at gamma = 0.99
 
@@ -50,7 +51,8 @@ def critic_bias(folder: Path, episodes: int, tail: int = TAIL) -> dict[str, floa
     run = RunConfig(
         **{k: v for k, v in store.config()["config"].items() if k not in ("key", "eval_seed")}
     )  # type: ignore[index]
-    model = PaperDDPG.load(checkpoint.model, device="cpu")
+    register()  # ddpg_paper in rl_zoo3's ALGOS
+    model = ALGOS[run.algo].load(checkpoint.model, device="cpu")
     model.policy.set_training_mode(False)
     env = gym.make(run.env_id, **run.env_kwargs)
     estimates, realized = [], []
@@ -68,7 +70,7 @@ def critic_bias(folder: Path, episodes: int, tail: int = TAIL) -> dict[str, floa
         batch = th.as_tensor(np.asarray(states[:counted]), dtype=th.float32)
         with th.no_grad():
             q = model.critic.q1_forward(batch, model.actor(batch)).squeeze(-1).numpy()
-        estimates.append(q / model.reward_scale)
+        estimates.append(q / getattr(model, "reward_scale", 1.0))
         realized.append(discounted_returns(np.asarray(rewards), model.gamma)[:counted])
     env.close()
     q, g = np.concatenate(estimates), np.concatenate(realized)
