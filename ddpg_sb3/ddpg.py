@@ -86,7 +86,7 @@ from torch.nn import functional as F
 from ddpg_sb3 import paper
 from ddpg_sb3.buffers import PixelReplayBuffer
 from ddpg_sb3.noise import ou_dt, paper_action_noise
-from ddpg_sb3.policies import PaperCnnPolicy, PaperMlpPolicy, PaperPolicy
+from ddpg_sb3.policies import PaperCnnPolicy, PaperMlpPolicy, PaperMultiInputPolicy, PaperPolicy
 from ddpg_sb3.stacked import (
     NetworkTensors,
     StackedUpdate,
@@ -149,7 +149,8 @@ def as_schedule(value: float | str | Schedule) -> Schedule:
 class PaperDDPG(DDPG):
     """DDPG with the paper's recipe (Lillicrap et al., "Continuous control with deep RL").
 
-    :param policy: ``"PaperMlpPolicy"``, ``"PaperCnnPolicy"`` or a ``PaperPolicy`` subclass
+    :param policy: ``"PaperMlpPolicy"``, ``"PaperCnnPolicy"``, ``"PaperMultiInputPolicy"`` (a goal
+        ``Dict``, for ``HerReplayBuffer``) or a ``PaperPolicy`` subclass
     :param env: environment or its registered id
     :param actor_learning_rate: actor Adam learning rate or schedule (the paper: 1e-4)
     :param critic_learning_rate: critic Adam learning rate or schedule (the paper: 1e-3)
@@ -216,6 +217,7 @@ class PaperDDPG(DDPG):
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
         "PaperMlpPolicy": PaperMlpPolicy,
         "PaperCnnPolicy": PaperCnnPolicy,
+        "PaperMultiInputPolicy": PaperMultiInputPolicy,
     }
     policy: PaperPolicy
 
@@ -353,8 +355,8 @@ class PaperDDPG(DDPG):
     def _setup_model(self) -> None:
         if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, PaperPolicy)):
             raise TypeError(
-                "PaperDDPG needs a PaperPolicy (PaperMlpPolicy, PaperCnnPolicy), "
-                f"got {self.policy_class}"
+                "PaperDDPG needs a PaperPolicy (PaperMlpPolicy, PaperCnnPolicy, "
+                f"PaperMultiInputPolicy), got {self.policy_class}"
             )
         batch_norm = self.policy_kwargs.get("batch_norm", self.policy_class.default_batch_norm)
         if batch_norm and self.batch_size < 2:

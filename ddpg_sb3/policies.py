@@ -486,6 +486,12 @@ class PaperMlpPolicy(PaperPolicy):
     without batch norm by default (``ddpg_sb3.paper.DEFAULT_BATCH_NORM`` says why)."""
 
 
+class PaperMultiInputPolicy(PaperPolicy):
+    """``PaperMlpPolicy``'s networks on a goal-conditioned ``Dict`` observation (observation,
+    achieved and desired goal, concatenated by ``PaperMlpExtractor``), for SB3's
+    ``HerReplayBuffer``, which stores and relabels the ``Dict``."""
+
+
 class PaperCnnPolicy(PaperPolicy):
     """The paper's pixel networks: 3 conv layers of 32 filters, then 200-200; the action enters
     the critic at its first fully connected layer; final layers U[-3e-4, 3e-4]."""

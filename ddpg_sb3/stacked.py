@@ -95,10 +95,10 @@ def network_plan(network: nn.Module) -> NetworkPlan:
     else:
         raise UnsupportedNetwork(f"not a PaperActor or PaperCritic: {type(network).__name__}")
     extractor = network.features_extractor
-    if type(extractor) is not PaperMlpExtractor:
+    if type(extractor) is not PaperMlpExtractor or extractor.keys is not None:
         raise UnsupportedNetwork(
-            "the stacked update supports the low-dimensional PaperMlpExtractor only, got "
-            f"{type(extractor).__name__}"
+            "the stacked update supports the low-dimensional PaperMlpExtractor on a Box only, "
+            f"got {type(extractor).__name__} on {extractor._observation_space}"
         )
     params = {id(p): i for i, p in enumerate(network.parameters())}
     norms = {id(m): i for i, m in enumerate(batch_norm_layers(network))}

@@ -79,17 +79,29 @@ class PaperMlpExtractor(BaseFeaturesExtractor):
     """Flattens the low-dimensional state and batch-normalizes it ("batch normalization on the
     state input").
 
-    :param observation_space: a ``Box`` observation space
+    A ``Dict`` of boxes (a goal-conditioned observation: ``observation``, ``achieved_goal``,
+    ``desired_goal``) is one state vector, its parts concatenated in the space's key order as
+    SB3's ``CombinedExtractor`` does: the paper's networks take one vector, and HER needs the
+    ``Dict`` kept as it is up to the network.
+
+    :param observation_space: a ``Box``, or a ``Dict`` of ``Box`` spaces
     :param batch_norm: whether to normalize the input (the paper's Figure 2 ablation turns it off)
     """
 
     def __init__(self, observation_space: spaces.Space, batch_norm: bool = True) -> None:
-        if not isinstance(observation_space, spaces.Box):
+        parts = (
+            dict(observation_space.spaces)
+            if isinstance(observation_space, spaces.Dict)
+            else {"": observation_space}
+        )
+        if not all(isinstance(part, spaces.Box) for part in parts.values()):
             raise TypeError(
-                f"PaperMlpExtractor needs a Box observation space, got {observation_space}"
+                "PaperMlpExtractor needs a Box observation space or a Dict of Box spaces, got "
+                f"{observation_space}"
             )
-        features_dim = get_flattened_obs_dim(observation_space)
+        features_dim = sum(get_flattened_obs_dim(part) for part in parts.values())
         super().__init__(observation_space, features_dim)
+        self.keys = list(parts) if isinstance(observation_space, spaces.Dict) else None
         self.flatten = nn.Flatten()
         # Standardization only: a scale and shift here would be absorbed by the first layer
         # (the shift exactly, with a zero gradient, since that layer is batch-normalized too).
@@ -97,8 +109,10 @@ class PaperMlpExtractor(BaseFeaturesExtractor):
             BatchNorm1d(features_dim, affine=False) if batch_norm else nn.Identity()
         )
 
-    def forward(self, observations: th.Tensor) -> th.Tensor:
-        return self.norm(self.flatten(observations))
+    def forward(self, observations: th.Tensor | dict[str, th.Tensor]) -> th.Tensor:
+        if self.keys is None:
+            return self.norm(self.flatten(observations))
+        return self.norm(th.cat([self.flatten(observations[key]) for key in self.keys], dim=1))
 
 
 def _conv_out(size: int, kernel: int, stride: int) -> int:

@@ -293,7 +293,7 @@ ddpg_envs/GripperRandom-v0:
 
 ddpg_envs/GripperGoal-v0:
   n_timesteps: 1000000
-  policy: PaperMlpPolicy
+  policy: PaperMultiInputPolicy
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
@@ -314,7 +314,8 @@ ddpg_envs/GripperGoal-v0:
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
-  env_wrapper: gymnasium.wrappers.FlattenObservation
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs: {goal_selection_strategy: future, n_sampled_goal: 4}
 
 ddpg_envs/Jenga-v0:
   n_timesteps: 1000000
@@ -366,7 +367,7 @@ ddpg_envs/JengaTarget-v0:
 
 ddpg_envs/JengaPlace-v0:
   n_timesteps: 1000000
-  policy: PaperMlpPolicy
+  policy: PaperMultiInputPolicy
   actor_learning_rate: 0.0001
   critic_learning_rate: 0.001
   gamma: 0.99
@@ -387,7 +388,8 @@ ddpg_envs/JengaPlace-v0:
     batch_norm_momentum: 0.1
     critic_weight_decay: 0.0
     critic_weight_decay_params: weights
-  env_wrapper: gymnasium.wrappers.FlattenObservation
+  replay_buffer_class: HerReplayBuffer
+  replay_buffer_kwargs: {goal_selection_strategy: future, n_sampled_goal: 4}
 
 ddpg_envs/CartpoleSwingupPixels-v0:
   n_timesteps: 300000

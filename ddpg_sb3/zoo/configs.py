@@ -46,6 +46,12 @@ DEFAULT_BUDGET = 1_000_000
 STOCK_PIXEL_BUFFER = 100_000
 # rl_zoo3's MuJoCo recipes (hyperparams/td3.yml, sac.yml) start with random actions.
 STOCK_LEARNING_STARTS = 10_000
+# HER's relabelling as its paper runs it (Andrychowicz et al. 2017, "Hindsight Experience
+# Replay": the "future" strategy, k = 4 relabelled goals per real one), and SB3's defaults.
+HER_REPLAY = {
+    "replay_buffer_class": "HerReplayBuffer",
+    "replay_buffer_kwargs": {"goal_selection_strategy": "future", "n_sampled_goal": 4},
+}
 # What an algorithm's recipe cannot train, by observation kind, and why (no entry is written).
 UNSUPPORTED: dict[str, dict[str, str]] = {
     ALGO_NAME: {
@@ -132,7 +138,9 @@ def ddpg_paper(task: Task) -> dict[str, Any]:
     pixels = task.kind == "pixels"
     entry: dict[str, Any] = {
         "n_timesteps": task.budget,
-        "policy": "PaperCnnPolicy" if pixels else "PaperMlpPolicy",
+        "policy": {"pixels": "PaperCnnPolicy", "goal": "PaperMultiInputPolicy"}.get(
+            task.kind, "PaperMlpPolicy"
+        ),
         "actor_learning_rate": paper.ACTOR_LEARNING_RATE,
         "critic_learning_rate": paper.CRITIC_LEARNING_RATE,
         "gamma": paper.GAMMA,
@@ -164,8 +172,12 @@ def ddpg_paper(task: Task) -> dict[str, Any]:
             "critic_weight_decay_params": paper.CRITIC_WEIGHT_DECAY_PARAMS,
         },
     }
-    if task.kind in ("goal", "dict"):
-        # The paper's networks take one state vector: observation and goals side by side.
+    if task.kind == "goal":
+        # The networks concatenate observation and goals (PaperMlpExtractor); HER relabels the
+        # Dict that the replay buffer keeps.
+        entry.update(HER_REPLAY)
+    elif task.kind == "dict":
+        # The paper's networks take one state vector.
         entry["env_wrapper"] = "gymnasium.wrappers.FlattenObservation"
     return entry
 
@@ -183,10 +195,7 @@ def _off_policy(task: Task, policy_kwargs: dict[str, Any] | None, noise: bool) -
         if task.kind == "goal_pixels":
             entry["buffer_size"] = STOCK_PIXEL_BUFFER  # SB3's dict buffers copy every frame twice
         if task.kind in ("goal", "goal_pixels"):
-            entry.update(
-                replay_buffer_class="HerReplayBuffer",
-                replay_buffer_kwargs={"goal_selection_strategy": "future", "n_sampled_goal": 4},
-            )
+            entry.update(HER_REPLAY)
     if policy_kwargs:
         entry["policy_kwargs"] = policy_kwargs
     return entry
