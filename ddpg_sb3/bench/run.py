@@ -16,7 +16,10 @@ Evaluation and checkpoints (:class:`BenchCallback`). Both happen between two rol
   every evaluation starts from the same states and draws nothing from the training streams;
   its row in ``evaluations.csv`` has the mean return and, for a task that reports
   ``info["is_success"]``, the share of those episodes whose last step succeeded
-  (``success_rate``, empty for tasks without success);
+  (``success_rate``, empty for tasks without success), and for DDPG, TD3 and PaperDDPG the
+  critic's mean Q(s, mu(s)) over the episodes' steps beside the mean discounted return that
+  followed them (``value_estimate``, ``value_realized``: :class:`ValueTrace`), which shows
+  whether the critic over- or underestimates what its policy gets;
 - after each evaluation, a checkpoint at the next step where every env is at an episode
   boundary (at most one episode later, else then anyway: PPO's rollouts rarely end on one).
   It holds the model, the replay buffer, the ``VecNormalize`` statistics, and the random
@@ -50,17 +53,18 @@ import sys
 import time
 import traceback
 from collections.abc import Callable
+from math import nan
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import torch as th
-from stable_baselines3 import HerReplayBuffer
+from stable_baselines3 import TD3, HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.save_util import load_from_pkl, save_to_pkl
-from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize, sync_envs_normalization
 
 from ddpg_sb3.bench.episodes import EpisodeLog
 from ddpg_sb3.bench.provenance import command_line
@@ -111,23 +115,97 @@ def restore_random_state(model: BaseAlgorithm, state: dict[str, Any]) -> None:
 # Evaluation -------------------------------------------------------------------------------
 
 
+#: The share of a discounted return that a time limit may cut off and still count its step:
+#: a step t with T - t steps to the limit misses gamma^(T-t) of its scale (0.05 = 300 steps at
+#: gamma = 0.99).
+VALUE_TAIL_SHARE = 0.05
+
+
+class ValueTrace:
+    """The critic's estimate beside the return that followed, over evaluation episodes.
+
+    For an algorithm with a deterministic actor and a critic (DDPG, TD3, PaperDDPG): at every
+    step, Q(s_t, mu(s_t)) of the online critic (divided by PaperDDPG's ``reward_scale``), and at
+    the episode's end the discounted return that followed each step, G_t = sum_k gamma^k r_{t+k}.
+    A truncated episode's last steps are left out (their G_t misses more than
+    ``VALUE_TAIL_SHARE`` of the return); a terminated episode keeps every step. Overestimation
+    (Q above G) is what TD3's twin critics are built against (Fujimoto et al. 2018).
+    """
+
+    def __init__(self, model: BaseAlgorithm, n_envs: int) -> None:
+        self.model = model
+        self.gamma = float(model.gamma)
+        self.scale = float(getattr(model, "reward_scale", 1.0))
+        self.tail = int(np.ceil(np.log(VALUE_TAIL_SHARE) / np.log(self.gamma)))
+        self.open: list[tuple[list[float], list[float]]] = [([], []) for _ in range(n_envs)]
+        self.estimates: list[float] = []
+        self.realized: list[float] = []
+
+    @staticmethod
+    def applies(model: BaseAlgorithm) -> bool:
+        """Whether ``model`` has a deterministic actor and a critic to read (not SAC or PPO)."""
+        return isinstance(model, TD3) and 0.0 < float(model.gamma) < 1.0
+
+    def step(self, observations: Any, index: int, reward: float) -> None:
+        """Records env ``index``'s step from ``observations`` (the batch before the step)."""
+        single = (
+            {key: value[index : index + 1] for key, value in observations.items()}
+            if isinstance(observations, dict)
+            else observations[index : index + 1]
+        )
+        policy = self.model.policy
+        with th.no_grad():
+            obs, _ = policy.obs_to_tensor(single)
+            q = policy.critic.q1_forward(obs, policy.actor(obs))
+        estimates, rewards = self.open[index]
+        estimates.append(float(q) / self.scale)
+        rewards.append(float(reward))
+
+    def end_episode(self, index: int, truncated: bool) -> None:
+        estimates, rewards = self.open[index]
+        following, realized = 0.0, np.empty(len(rewards))
+        for t in range(len(rewards) - 1, -1, -1):
+            following = rewards[t] + self.gamma * following
+            realized[t] = following
+        counted = max(len(rewards) - self.tail, 0) if truncated else len(rewards)
+        self.estimates += estimates[:counted]
+        self.realized += realized[:counted].tolist()
+        self.open[index] = ([], [])
+
+    def means(self) -> tuple[float, float]:
+        """(mean estimate, mean realized return) over the counted steps; NaN without any."""
+        if not self.estimates:
+            return float("nan"), float("nan")
+        return float(np.mean(self.estimates)), float(np.mean(self.realized))
+
+
 def evaluate(
     model: BaseAlgorithm, eval_env: VecEnv, episodes: int, seed: int
-) -> tuple[list[float], list[int], list[float | None]]:
+) -> tuple[list[float], list[int], list[float | None], ValueTrace | None]:
     """Returns, lengths and successes of ``episodes`` deterministic episodes, starting from
-    ``seed``. An episode's success is its last step's ``info["is_success"]`` as a float, or
-    None where that info has none (a task without success, or an episode a physics error
-    ended)."""
+    ``seed``, and their :class:`ValueTrace` (None for an algorithm it does not apply to). An
+    episode's success is its last step's ``info["is_success"]`` as a float, or None where that
+    info has none (a task without success, or an episode a physics error ended)."""
     train_env = model.get_env()
     if train_env is not None:
         sync_envs_normalization(train_env, eval_env)  # the VecNormalize statistics, if any
     eval_env.seed(seed)
     successes: list[float | None] = []
+    # Rewards of a VecNormalize'd env are scaled: the realized return would not be the task's.
+    values = (
+        ValueTrace(model, eval_env.num_envs)
+        if ValueTrace.applies(model) and not isinstance(eval_env, VecNormalize)
+        else None
+    )
 
-    def record_success(locals_: dict[str, Any], _globals: dict[str, Any]) -> None:
+    def record_step(locals_: dict[str, Any], _globals: dict[str, Any]) -> None:
         # Called per env and step before evaluate_policy counts the episode; these are the
         # steps it counts as an episode's end (with a Monitor, only the real ends).
-        info = locals_["info"]
+        info, index = locals_["info"], locals_["i"]
+        if values is not None:
+            values.step(locals_["observations"], index, locals_["reward"])
+            if locals_["done"]:
+                values.end_episode(index, truncated=bool(info.get("TimeLimit.truncated")))
         if locals_["done"] and ("episode" in info or not locals_["is_monitor_wrapped"]):
             success = info.get("is_success")
             successes.append(None if success is None else float(success))
@@ -139,12 +217,13 @@ def evaluate(
         deterministic=True,
         return_episode_rewards=True,
         warn=False,
-        callback=record_success,
+        callback=record_step,
     )
     return (
         [float(r) for r in returns],  # type: ignore[union-attr]
         [int(n) for n in lengths],  # type: ignore[union-attr]
         successes,
+        values,
     )
 
 
@@ -235,9 +314,10 @@ class BenchCallback(BaseCallback):
 
     def evaluate(self) -> None:
         step = self.num_timesteps
-        returns, lengths, successes = evaluate(
+        returns, lengths, successes, values = evaluate(
             self.model, self.eval_env, self.run.eval_episodes, self.run.eval_seed
         )
+        value_estimate, value_realized = (nan, nan) if values is None else values.means()
         self.store.append_evaluation(
             {
                 "algo": self.run.name,
@@ -250,6 +330,8 @@ class BenchCallback(BaseCallback):
                 "episode_length": float(np.mean(lengths)),
                 "wall_time_s": round(self.wall_time(), 2),
                 "success_rate": success_rate(successes),
+                "value_estimate": value_estimate,
+                "value_realized": value_realized,
             }
         )
         self.last_eval = step

@@ -57,7 +57,14 @@ CSV_COLUMNS = (
     # Share of the evaluation's episodes whose last step had info["is_success"]; empty for a
     # task without success and in files written before the column existed (read as NaN).
     "success_rate",
+    # The critic's mean Q(s, mu(s)) over the evaluation's steps, and the mean discounted return
+    # that followed them (ddpg_sb3.bench.run.ValueTrace); empty for an algorithm without a
+    # deterministic actor and critic, and in files written before the columns existed.
+    "value_estimate",
+    "value_realized",
 )
+#: The columns that may be empty (read as NaN).
+OPTIONAL_COLUMNS = ("success_rate", "value_estimate", "value_realized")
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -199,10 +206,13 @@ class Checkpoint:
 
 
 def _evaluation_cells(row: dict[str, Any]) -> dict[str, Any]:
-    """``row`` with its success rate as written to the CSV: empty where there is none."""
-    rate = row.get("success_rate")
-    missing = rate is None or rate == "" or math.isnan(float(rate))
-    return {**row, "success_rate": "" if missing else rate}
+    """``row`` with its optional columns as written to the CSV: empty where there is none."""
+
+    def cell(value: Any) -> Any:
+        missing = value is None or value == "" or math.isnan(float(value))
+        return "" if missing else value
+
+    return {**row, **{column: cell(row.get(column)) for column in OPTIONAL_COLUMNS}}
 
 
 #: Where a run folder stands against a budget (:meth:`RunStore.status`).
@@ -304,15 +314,15 @@ class RunStore:
                     "episodes": int(row["episodes"]),
                     "episode_length": float(row["episode_length"]),
                     "wall_time_s": float(row["wall_time_s"]),
-                    # missing (None) in a file from before the column, empty without success
-                    "success_rate": float(row.get("success_rate") or "nan"),
+                    # missing (None) in a file from before the column, empty without a value
+                    **{column: float(row.get(column) or "nan") for column in OPTIONAL_COLUMNS},
                 }
             )
         return rows
 
     def append_evaluation(self, row: dict[str, Any]) -> None:
-        """Appends one row and forces it to disk (a crash right after loses nothing). A
-        ``success_rate`` that is missing or NaN (a task without success) is written empty."""
+        """Appends one row and forces it to disk (a crash right after loses nothing). An
+        optional column that is missing or NaN (a task without success) is written empty."""
         append_csv_row(self.csv, CSV_COLUMNS, _evaluation_cells(row))
 
     def keep_evaluations_until(self, step: int) -> list[dict[str, Any]]:

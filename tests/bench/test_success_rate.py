@@ -69,7 +69,7 @@ def test_each_episode_counts_its_last_steps_success(monitor: bool) -> None:
     outcomes = [1.0, 0.0, 1.0, None, 0.0]
     wrap = Monitor if monitor else (lambda env: env)
     vec = DummyVecEnv([lambda: wrap(ScriptedOutcomes(outcomes))])
-    returns, lengths, successes = evaluate(ZeroPolicy(), vec, episodes=5, seed=0)  # type: ignore[arg-type]
+    returns, lengths, successes, _ = evaluate(ZeroPolicy(), vec, episodes=5, seed=0)  # type: ignore[arg-type]
     assert returns == [float(LENGTH)] * 5 and lengths == [LENGTH] * 5
     assert successes == outcomes
     # The episode without is_success (say, ended by a physics error) counts as a failure.
@@ -78,7 +78,7 @@ def test_each_episode_counts_its_last_steps_success(monitor: bool) -> None:
 
 def test_a_task_without_success_has_no_rate() -> None:
     vec = DummyVecEnv([lambda: Monitor(ScriptedOutcomes([None]))])
-    _, _, successes = evaluate(ZeroPolicy(), vec, episodes=3, seed=0)  # type: ignore[arg-type]
+    _, _, successes, _ = evaluate(ZeroPolicy(), vec, episodes=3, seed=0)  # type: ignore[arg-type]
     assert successes == [None, None, None]
     assert math.isnan(success_rate(successes))
     assert success_rate([1.0, 1.0]) == 1.0 and success_rate([0.0]) == 0.0
@@ -96,10 +96,10 @@ def test_a_run_on_a_task_with_success_writes_its_rate(
     assert [r["step"] for r in rows] == [0, 100]
     assert all(r["success_rate"] in (0.0, 0.5, 1.0) for r in rows)  # 2 episodes each
     header = store.csv.read_text().splitlines()[0]
-    assert header.split(",") == list(CSV_COLUMNS) and CSV_COLUMNS[-1] == "success_rate"
+    assert header.split(",") == list(CSV_COLUMNS) and "success_rate" in CSV_COLUMNS
 
 
-OLD_COLUMNS = CSV_COLUMNS[:-1]  # evaluations.csv before success was recorded
+OLD_COLUMNS = CSV_COLUMNS[: CSV_COLUMNS.index("success_rate")]  # before success was recorded
 
 
 def old_run(folder: Path, steps: tuple[int, ...] = (0, 100, 200)) -> RunStore:
@@ -129,7 +129,7 @@ def test_old_evaluation_files_load_with_nan_and_upgrade_when_a_run_resumes(
     store.append_evaluation({**rows[2], "success_rate": 0.25})
     text = store.csv.read_text().splitlines()
     assert text[0].split(",") == list(CSV_COLUMNS)
-    assert text[1].endswith(",0.0,") and text[-1].endswith(",0.25")  # old rows: empty cell
+    assert text[1].endswith(",0.0,,,") and text[-1].endswith(",0.25,,")  # old rows: empty cells
     rows = store.evaluations()
     assert [r["step"] for r in rows] == [0, 100, 200]
     assert math.isnan(rows[0]["success_rate"]) and rows[2]["success_rate"] == 0.25
