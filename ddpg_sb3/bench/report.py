@@ -14,6 +14,9 @@ Into ``RUNS_DIR/report/`` (or ``--out``):
 - for tasks whose env reports ``info["is_success"]``: a success-rate section (the share of
   each evaluation's episodes that ended in success, per algorithm and seed at the scored step)
   and ``curves/success-<env>.png`` beside each task's return curve;
+- for DDPG, TD3 and PaperDDPG runs with value columns: a value-estimate section (the critic's
+  Q(s, mu(s)) against the discounted return that followed, per seed) and
+  ``curves/value-<env>.png``;
 - for runs with the spec's ``episode_log``: a section on the training episodes (each one's
   score averaged over the run's envs), with the episodes until solved where the env defines
   "solved" (:data:`ddpg_sb3.bench.episodes.SOLVED`: the 20-arm Reacher's 100-episode average
@@ -396,6 +399,69 @@ def success_lines(
     )
 
 
+def _overestimate(rows: pd.DataFrame) -> pd.Series:
+    """(Q - G) / |G| per evaluation row: the critic's relative error on its policy's return."""
+    return (rows["value_estimate"] - rows["value_realized"]) / rows["value_realized"].abs()
+
+
+def plot_value_curves(evaluations: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
+    """One PNG per env with value data: each run's relative overestimate against steps, one
+    line per seed in its algorithm's colour."""
+    paths = {}
+    for env_id, rows in evaluations.dropna(subset=["value_estimate"]).groupby("env"):
+        env_id = str(env_id)
+        algos = sorted(evaluations.loc[evaluations["env"] == env_id, "algo"].unique())
+        fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+        for (algo, seed), run in rows.sort_values("step").groupby(["algo", "seed"]):
+            first = seed == rows.loc[rows["algo"] == algo, "seed"].min()
+            ax.plot(
+                run["step"],
+                100 * _overestimate(run),
+                color=f"C{algos.index(str(algo))}",
+                alpha=0.8,
+                label=str(algo) if first else None,
+            )
+        ax.axhline(0.0, color="black", lw=0.8)
+        ax.set(xlabel="environment steps", ylabel="(Q - G) / |G|  (%)")
+        ax.set_title(f"{_short(env_id)}: critic's estimate vs. realized return, per seed")
+        paths[env_id] = _save_figure(fig, ax, _env_png(out_dir, env_id, "value-"))
+    return paths
+
+
+def value_lines(evaluations: pd.DataFrame, scores: pd.DataFrame, out: Path) -> list[str]:
+    """The value-estimate section: per task with value data, each seed's critic estimate
+    against the return its policy got, at the scored step and over the run."""
+    known = evaluations.dropna(subset=["value_estimate", "value_realized"])
+    if known.empty:
+        return []
+    final = scores.merge(known, on=["algo", "env", "seed", "step"], how="inner")
+
+    def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
+        cell = cell.sort_values("seed")
+        runs = known[(known["env"] == env_id) & (known["algo"] == cell["algo"].iloc[0])]
+        largest = runs.assign(over=_overestimate(runs)).groupby("seed")["over"].max()
+        return {
+            "Q (mean)": _num(cell["value_estimate"].mean(), 1),
+            "G (mean)": _num(cell["value_realized"].mean(), 1),
+            "(Q - G) / abs(G) per seed": ", ".join(f"{v:+.0%}" for v in _overestimate(cell)),
+            "largest over the run, per seed": ", ".join(f"{v:+.0%}" for v in largest),
+            "seeds x steps": _extent(cell),
+        }
+
+    return [
+        "## Value estimates",
+        "",
+        "For DDPG, TD3 and PaperDDPG runs: the critic's mean Q(s, mu(s)) over an evaluation's "
+        "steps (Q) beside the mean discounted return that followed those steps (G), at the step "
+        "each run is scored at; steps whose return a time limit cuts by more than 5% are left "
+        "out. A critic above G overestimates what its policy gets (what TD3's twin critics "
+        "counter); the curves show when.",
+        "",
+        *_per_task(final, cells),
+        *_images(plot_value_curves(evaluations, out / "curves"), out, " value estimates"),
+    ]
+
+
 def aggregate_lines(scores: pd.DataFrame, out_dir: Path, reps: int) -> list[str]:
     matrices, tasks, n_seeds = score_matrices(scores)
     if not tasks or n_seeds == 0:
@@ -591,6 +657,7 @@ def write_report(
     lines += returns_lines(scores, normalize)
     lines += stability_lines(evaluations, scores, runs, normalize, out)
     lines += success_lines(evaluations, scores, out, reps=min(reps, 1000))
+    lines += value_lines(evaluations, scores, out)
     lines += aggregate_lines(scores, out, reps)
     episodes = load_episodes(runs_dir)
     if not episodes.empty:

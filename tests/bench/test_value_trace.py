@@ -87,3 +87,51 @@ def test_no_values_for_a_stochastic_actor_or_where_every_step_is_cut() -> None:
     td3 = TD3("MlpPolicy", env, policy_kwargs={"net_arch": [8]}, seed=0)
     *_, values = evaluate(td3, DummyVecEnv([lambda: env]), episodes=1, seed=0)
     assert values is not None and all(math.isnan(v) for v in values.means())
+
+
+# The report ---------------------------------------------------------------------------------
+
+SWINGUP = "ddpg_envs/CartpoleSwingup-v0"
+STEPS = (0, 500, 1000)
+# (algo, seed) -> (Q, G) per step; None: a run without the value columns (SAC, or older).
+VALUES = {
+    ("ddpg_paper", 0): ((10.0, 10.0), (30.0, 20.0), (24.0, 20.0)),
+    ("ddpg_paper", 1): ((10.0, 10.0), (12.0, 10.0), (55.0, 50.0)),
+    ("sac", 0): None,
+}
+
+
+def test_report_value_section(tmp_path, monkeypatch) -> None:
+    from ddpg_sb3.bench import baselines as baselines_module
+    from ddpg_sb3.bench import scores
+    from ddpg_sb3.bench.report import write_report
+    from ddpg_sb3.bench.store import BaselineCache, RunStore
+
+    monkeypatch.setattr(scores, "planner_returns", lambda env_ids: {})
+    monkeypatch.setattr(baselines_module, "random_scores", lambda: {}, raising=False)
+    runs_dir = tmp_path / "runs"
+    for (algo, seed), values in VALUES.items():
+        store = RunStore(runs_dir / algo / SWINGUP.replace("/", "-") / f"seed_{seed}")
+        store.write_config({"name": algo, "env_id": SWINGUP, "seed": seed, "budget": 1000}, "t")
+        for index, step in enumerate(STEPS):
+            q, g = (math.nan, math.nan) if values is None else values[index]
+            store.append_evaluation(
+                {
+                    **dict(algo=algo, env=SWINGUP, seed=seed, step=step, return_std=1.0),
+                    **dict(episodes=5, episode_length=1000.0, wall_time_s=1.0),
+                    **{"return": float(step), "value_estimate": q, "value_realized": g},
+                }
+            )
+        store.mark_done({"steps": 1000})
+    BaselineCache(runs_dir / "baselines").write(
+        SWINGUP, {"env": SWINGUP, "episodes": 50, "mean": -100.0, "std": 1.0}
+    )
+    report = write_report(runs_dir, reps=100)
+    text = report.read_text()
+    section = text[text.index("## Value estimates") :]
+    rows = [line for line in section.splitlines() if line.startswith("| CartpoleSwingup-v0 |")]
+    # Q mean 39.5 and G mean 35 at 1,000; +20% and +10% then; the largest +50% (seed 0 at 500)
+    assert rows == [
+        "| CartpoleSwingup-v0 | ddpg_paper | 39.5 | 35.0 | +20%, +10% | +50%, +20% | 2 x 1,000 |"
+    ]
+    assert (report.parent / "curves" / "value-ddpg_envs-CartpoleSwingup-v0.png").is_file()
