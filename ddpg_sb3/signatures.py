@@ -70,10 +70,15 @@ def parameters(func: Callable[..., Any], skip: AbstractSet[str] = frozenset()) -
     return Parameters(types, open_ended=True, defaults=defaults)
 
 
+#: Keywords that ``gym.make`` takes itself, beside the entry point's.
+GYM_MAKE_KEYWORDS: dict[str, Any] = {"max_episode_steps": int | None}
+
+
 def env_parameters(env_id: str) -> Parameters | None:
     """Keyword parameters of the entry point of ``env_id``, their defaults overridden by the
-    registered kwargs; a wrapper's (see the module docstring) merged over its wrapped id's.
-    None when the entry point is not importable here."""
+    registered kwargs, and ``gym.make``'s ``max_episode_steps`` (default: the registered time
+    limit); a wrapper's (see the module docstring) merged over its wrapped id's. None when the
+    entry point is not importable here."""
     spec = gym.spec(env_id)
     creator = spec.entry_point
     if isinstance(creator, str):
@@ -84,7 +89,12 @@ def env_parameters(env_id: str) -> Parameters | None:
     if creator is None:  # not importable here, or a vector-only registration
         return None
     found = parameters(creator, skip={"self"})
-    found = dataclasses.replace(found, defaults={**found.defaults, **spec.kwargs})
+    # gym.make's own keyword: the time limit (HER setups shorten episodes with it).
+    found = dataclasses.replace(
+        found,
+        types={**found.types, **GYM_MAKE_KEYWORDS},
+        defaults={**found.defaults, **spec.kwargs, "max_episode_steps": spec.max_episode_steps},
+    )
     inner_id = spec.kwargs.get("env_id")
     if found.open_ended and isinstance(inner_id, str) and inner_id in gym.registry:
         inner = env_parameters(inner_id)

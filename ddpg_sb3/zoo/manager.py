@@ -23,7 +23,7 @@ from typing import Any
 
 from rl_zoo3.exp_manager import ExperimentManager
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.callbacks import CheckpointCallback
+from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from ddpg_sb3.zoo.algos import action_noise_from_mapping
@@ -58,6 +58,16 @@ class ZooExperimentManager(ExperimentManager):
             if self.verbose > 0:
                 print(f"Applying action noise {dict(spec)}")
         return hyperparams
+
+    def _preprocess_hyperparams(
+        self, hyperparams: dict[str, Any]
+    ) -> tuple[dict[str, Any], Any, list[BaseCallback], Any]:
+        result = super()._preprocess_hyperparams(hyperparams)
+        # rl_zoo3 2.9.2 gives a config's env_kwargs to the training env only: its evaluation
+        # env keeps the command line's (empty) ones and would evaluate another task variant.
+        if self._eval_env_kwargs_args is None:
+            self.eval_env_kwargs = self.env_kwargs
+        return result
 
     def create_callbacks(self) -> None:
         super().create_callbacks()

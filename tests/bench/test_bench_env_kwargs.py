@@ -195,3 +195,17 @@ def test_the_report_measures_a_missing_baseline_with_the_runs_env_kwargs(
     other.write_config({**run.record(), "hyperparams": {}}, "test")
     with pytest.raises(ValueError, match="runs of Pendulum-v1 use different env_kwargs"):
         runs_env_kwargs([store.folder, other.folder])
+
+
+def test_a_run_evaluates_on_the_env_its_env_kwargs_make(
+    td3_spec: Callable[..., Path], tmp_path: Path
+) -> None:
+    """The config's env_kwargs reach the evaluation env too (rl_zoo3 alone gives them to the
+    training env only), gym.make's time limit among them."""
+    from ddpg_sb3.bench import execute_run
+
+    spec = td3_spec(short={"overrides": {"env_kwargs": {"max_episode_steps": 50}}})
+    (run,) = load_spec(spec).runs
+    execute_run(run, str(tmp_path / "run"))
+    rows = RunStore(tmp_path / "run").evaluations()
+    assert rows and all(r["episode_length"] == 50.0 for r in rows)  # Pendulum's own limit: 200
