@@ -25,6 +25,10 @@ What it changes in SB3's ``DDPG``:
   DDPG of Andrychowicz et al. (2017, "Hindsight Experience Replay") uses (``action_l2=1.0``
   there); 0, the paper's loss, by default. Unlike the pre-tanh penalty its gradient vanishes
   with tanh', so it keeps an actor from saturating rather than bringing a saturated one back;
+- ``target_q_bounds``: clips the TD target to a range of discounted returns, as HER's DDPG
+  clips it to [-1/(1 - gamma), 0] (Andrychowicz et al. 2017, ``clip_return``); off (None), the
+  paper's target, by default. A critic whose estimates pass what any policy can get (for
+  rewards in [0, 1], 1/(1 - gamma)) is overestimating;
 - ``target_network=False``: the paper's ``cntrl`` ablation (replay and batch norm, no target
   network): the TD target uses the online networks, normalizing the next states as the targets
   would (``target_batch_norm``), without gradients and without updating their statistics;
@@ -186,6 +190,9 @@ class PaperDDPG(DDPG):
     :param critic_max_grad_norm: clip the critic's gradients to this total L2 norm before each
         of its optimizer steps (``torch.nn.utils.clip_grad_norm_``, in both update paths);
         None (default) is the paper's unclipped update
+    :param target_q_bounds: ``(low, high)``: clip the TD target ``r + gamma Q'`` to this range of
+        discounted returns, in reward units (multiplied by ``reward_scale``), e.g. ``(0, 100)``
+        for rewards in [0, 1] at gamma 0.99; None (default) is the paper's unclipped target
     :param actor_pre_tanh_l2: weight of ``mean(u ** 2)`` in the actor loss, where ``u`` are the
         actor's outputs before its tanh (over the minibatch and the action dimensions); 0 is the
         paper's loss ``-mean Q(s, mu(s))``. Default: 0.01 for low-dimensional observations, a
@@ -244,6 +251,7 @@ class PaperDDPG(DDPG):
         warmup: str = paper.WARMUP,
         reward_scale: float = 1.0,
         critic_max_grad_norm: float | None = None,
+        target_q_bounds: tuple[float, float] | None = None,
         actor_pre_tanh_l2: float | None = None,
         actor_action_l2: float = 0.0,
         flush_denormal: bool = True,
@@ -282,6 +290,13 @@ class PaperDDPG(DDPG):
             raise ValueError(
                 f"critic_max_grad_norm must be > 0 or None, got {critic_max_grad_norm}"
             )
+        if target_q_bounds is not None:
+            bounds = tuple(float(b) for b in target_q_bounds)
+            if len(bounds) != 2 or not bounds[0] < bounds[1]:
+                raise ValueError(
+                    f"target_q_bounds must be (low, high) with low < high, got {target_q_bounds}"
+                )
+            target_q_bounds = bounds  # type: ignore[assignment]
         super().__init__(
             policy=policy,
             env=env,  # type: ignore[arg-type]
@@ -317,6 +332,7 @@ class PaperDDPG(DDPG):
         self.warmup = _choice("warmup", warmup, WARMUP)
         self.reward_scale = reward_scale
         self.critic_max_grad_norm = critic_max_grad_norm
+        self.target_q_bounds = target_q_bounds
         self.actor_action_l2 = actor_action_l2
         self.flush_denormal = flush_denormal
         self.fast_update = fast_update
@@ -581,6 +597,9 @@ class PaperDDPG(DDPG):
             with th.no_grad():
                 next_q = self._next_q(data.next_observations)
                 target_q = self.reward_scale * data.rewards + (1 - data.dones) * discounts * next_q
+                if self.target_q_bounds is not None:
+                    low, high = self.target_q_bounds
+                    target_q = target_q.clamp(self.reward_scale * low, self.reward_scale * high)
 
             # Critic step: the only pass that updates the critic's running statistics.
             critic_loss = F.mse_loss(critic.q1_forward(data.observations, data.actions), target_q)

@@ -301,6 +301,7 @@ class MultiSeedDDPG:
             "target_batch_norm",
             "actor_loss_batch_norm",
             "critic_max_grad_norm",
+            "target_q_bounds",
             "actor_pre_tanh_l2",
             "actor_action_l2",
             "warmup",

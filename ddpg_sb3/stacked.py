@@ -386,6 +386,7 @@ class UpdateSettings:
     target_batch_norm: str
     actor_loss_batch_norm: str
     critic_max_grad_norm: float | None = None
+    target_q_bounds: tuple[float, float] | None = None
     actor_pre_tanh_l2: float = 0.0
     actor_action_l2: float = 0.0
 
@@ -399,6 +400,7 @@ class UpdateSettings:
             target_batch_norm=model.target_batch_norm,
             actor_loss_batch_norm=model.actor_loss_batch_norm,
             critic_max_grad_norm=model.critic_max_grad_norm,
+            target_q_bounds=model.target_q_bounds,
             actor_pre_tanh_l2=model.actor_pre_tanh_l2,
             actor_action_l2=model.actor_action_l2,
         )
@@ -512,6 +514,9 @@ class StackedUpdate:
         with th.no_grad():
             next_q = self.next_q(next_observations)
             target_q = s.reward_scale * rewards + (1 - dones) * discounts * next_q
+            if s.target_q_bounds is not None:
+                low, high = s.target_q_bounds
+                target_q = target_q.clamp(s.reward_scale * low, s.reward_scale * high)
 
         # Critic step: the only pass that updates the critic's running statistics.
         q = forward(self.critic_plan, self.critic, observations, UPDATE, stacked, actions)

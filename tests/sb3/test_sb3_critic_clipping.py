@@ -108,3 +108,45 @@ def test_clip_grad_norm_matches_torch_and_clips_stacked_agents_one_by_one():
         for g, e in zip(stacked, expected[k], strict=True):
             assert th.allclose(g[k], e, rtol=1e-6, atol=1e-8)
     assert _norm([g[0] for g in stacked]) < 0.5  # not scaled up
+
+
+def _targets_seen(model, monkeypatch) -> list[th.Tensor]:
+    """The TD targets the module path's critic loss regresses on, per update."""
+    import ddpg_sb3.ddpg as ddpg_module
+
+    seen: list[th.Tensor] = []
+    mse = ddpg_module.F.mse_loss
+
+    def recording_mse(prediction, target, *args, **kwargs):
+        seen.append(target.detach().clone())
+        return mse(prediction, target, *args, **kwargs)
+
+    monkeypatch.setattr(ddpg_module.F, "mse_loss", recording_mse)
+    return seen
+
+
+def test_target_q_bounds_clip_the_td_target_in_reward_units(monkeypatch):
+    # Pendulum's rewards are in [-16.3, 0]: most early targets are below -1
+    model = make_pendulum(
+        learning_starts=LEARNING_STARTS,
+        fast_update=False,
+        target_q_bounds=(-2.0, -1.0),
+        reward_scale=0.5,
+    )
+    seen = _targets_seen(model, monkeypatch)
+    model.learn(STEPS)
+    targets = th.cat(seen)
+    assert len(seen) == STEPS - LEARNING_STARTS
+    assert targets.min() >= -1.0 and targets.max() <= -0.5  # 0.5 x (-2, -1)
+    assert (targets == -1.0).any()  # the bound is reached, not just respected
+
+    unbounded = make_pendulum(learning_starts=LEARNING_STARTS, fast_update=False)
+    seen = _targets_seen(unbounded, monkeypatch)
+    unbounded.learn(STEPS)
+    assert th.cat(seen).min() < -2.0
+
+
+@pytest.mark.parametrize("bounds", [(1.0, 0.0), (0.0,), (0.0, 0.0)])
+def test_target_q_bounds_must_be_an_increasing_pair(bounds):
+    with pytest.raises(ValueError, match="target_q_bounds"):
+        make_pendulum(target_q_bounds=bounds)

@@ -27,6 +27,7 @@ OPTIONS = [
     dict(policy_kwargs=dict(batch_norm_momentum=0.01, net_arch=[32, 16])),
     dict(train_freq=2, gradient_steps=3, actor_learning_rate="lin_1e-4"),
     dict(critic_max_grad_norm=1.0),
+    dict(target_q_bounds=(-5.0, -1.0), reward_scale=0.5),
     dict(actor_pre_tanh_l2=0.01),
     dict(actor_action_l2=1.0, actor_pre_tanh_l2=0.01),
 ]
