@@ -16,7 +16,7 @@ Into ``RUNS_DIR/report/`` (or ``--out``):
   and ``curves/success-<env>.png`` beside each task's return curve;
 - for DDPG, TD3 and PaperDDPG runs with value columns: a value-estimate section (the critic's
   Q(s, mu(s)) against the discounted return that followed, per seed) and
-  ``curves/value-<env>.png``;
+  ``curves/value-<env>.png`` (both against steps, per run);
 - for runs with the spec's ``episode_log``: a section on the training episodes (each one's
   score averaged over the run's envs), with the episodes until solved where the env defines
   "solved" (:data:`ddpg_sb3.bench.episodes.SOLVED`: the 20-arm Reacher's 100-episode average
@@ -404,26 +404,25 @@ def _overestimate(rows: pd.DataFrame) -> pd.Series:
     return (rows["value_estimate"] - rows["value_realized"]) / rows["value_realized"].abs()
 
 
+#: Evaluations whose realized return is below this share of the run's largest are left out of
+#: the largest relative overestimate: near G = 0 (an untrained policy) the ratio means nothing.
+VALUE_RATIO_FLOOR = 0.1
+
+
 def plot_value_curves(evaluations: pd.DataFrame, out_dir: Path) -> dict[str, Path]:
-    """One PNG per env with value data: each run's relative overestimate against steps, one
-    line per seed in its algorithm's colour."""
+    """One PNG per env with value data: per run, the critic's estimate Q (dashed) and the
+    realized return G (solid) against steps, one colour per run."""
     paths = {}
     for env_id, rows in evaluations.dropna(subset=["value_estimate"]).groupby("env"):
         env_id = str(env_id)
-        algos = sorted(evaluations.loc[evaluations["env"] == env_id, "algo"].unique())
         fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
-        for (algo, seed), run in rows.sort_values("step").groupby(["algo", "seed"]):
-            first = seed == rows.loc[rows["algo"] == algo, "seed"].min()
-            ax.plot(
-                run["step"],
-                100 * _overestimate(run),
-                color=f"C{algos.index(str(algo))}",
-                alpha=0.8,
-                label=str(algo) if first else None,
-            )
-        ax.axhline(0.0, color="black", lw=0.8)
-        ax.set(xlabel="environment steps", ylabel="(Q - G) / |G|  (%)")
-        ax.set_title(f"{_short(env_id)}: critic's estimate vs. realized return, per seed")
+        runs = rows.sort_values("step").groupby(["algo", "seed"])
+        for index, ((algo, seed), run) in enumerate(runs):
+            color = f"C{index % 10}"
+            ax.plot(run["step"], run["value_realized"], color=color, label=f"{algo} seed {seed}: G")
+            ax.plot(run["step"], run["value_estimate"], color=color, ls="--", label="Q")
+        ax.set(xlabel="environment steps", ylabel="discounted return")
+        ax.set_title(f"{_short(env_id)}: critic's Q(s, mu(s)) (dashed) and realized G (solid)")
         paths[env_id] = _save_figure(fig, ax, _env_png(out_dir, env_id, "value-"))
     return paths
 
@@ -439,7 +438,10 @@ def value_lines(evaluations: pd.DataFrame, scores: pd.DataFrame, out: Path) -> l
     def cells(env_id: str, cell: pd.DataFrame) -> dict[str, str]:
         cell = cell.sort_values("seed")
         runs = known[(known["env"] == env_id) & (known["algo"] == cell["algo"].iloc[0])]
-        largest = runs.assign(over=_overestimate(runs)).groupby("seed")["over"].max()
+        runs = runs.assign(over=_overestimate(runs))
+        scale = runs.groupby("seed")["value_realized"].transform(lambda g: g.abs().max())
+        meaningful = runs[runs["value_realized"].abs() >= VALUE_RATIO_FLOOR * scale]
+        largest = meaningful.groupby("seed")["over"].max()
         return {
             "Q (mean)": _num(cell["value_estimate"].mean(), 1),
             "G (mean)": _num(cell["value_realized"].mean(), 1),
@@ -455,7 +457,9 @@ def value_lines(evaluations: pd.DataFrame, scores: pd.DataFrame, out: Path) -> l
         "steps (Q) beside the mean discounted return that followed those steps (G), at the step "
         "each run is scored at; steps whose return a time limit cuts by more than 5% are left "
         "out. A critic above G overestimates what its policy gets (what TD3's twin critics "
-        "counter); the curves show when.",
+        "counter); the curves show when. The largest overestimate over a run leaves out the "
+        f"evaluations whose G is below {VALUE_RATIO_FLOOR:.0%} of the run's largest (near "
+        "G = 0 the ratio means nothing).",
         "",
         *_per_task(final, cells),
         *_images(plot_value_curves(evaluations, out / "curves"), out, " value estimates"),

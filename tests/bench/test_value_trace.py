@@ -96,7 +96,8 @@ STEPS = (0, 500, 1000)
 # (algo, seed) -> (Q, G) per step; None: a run without the value columns (SAC, or older).
 VALUES = {
     ("ddpg_paper", 0): ((10.0, 10.0), (30.0, 20.0), (24.0, 20.0)),
-    ("ddpg_paper", 1): ((10.0, 10.0), (12.0, 10.0), (55.0, 50.0)),
+    # at step 0, G = 1 is below 0.1 x the run's largest G (50): its +400% is no overestimate
+    ("ddpg_paper", 1): ((5.0, 1.0), (12.0, 10.0), (55.0, 50.0)),
     ("sac", 0): None,
 }
 
@@ -131,6 +132,7 @@ def test_report_value_section(tmp_path, monkeypatch) -> None:
     section = text[text.index("## Value estimates") :]
     rows = [line for line in section.splitlines() if line.startswith("| CartpoleSwingup-v0 |")]
     # Q mean 39.5 and G mean 35 at 1,000; +20% and +10% then; the largest +50% (seed 0 at 500)
+    # and +20% (seed 1 at 500, its step 0 left out)
     assert rows == [
         "| CartpoleSwingup-v0 | ddpg_paper | 39.5 | 35.0 | +20%, +10% | +50%, +20% | 2 x 1,000 |"
     ]
