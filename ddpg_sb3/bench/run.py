@@ -137,7 +137,8 @@ class ValueTrace:
         self.gamma = float(model.gamma)
         self.scale = float(getattr(model, "reward_scale", 1.0))
         self.tail = int(np.ceil(np.log(VALUE_TAIL_SHARE) / np.log(self.gamma)))
-        self.open: list[tuple[list[float], list[float]]] = [([], []) for _ in range(n_envs)]
+        # Per env, the episode under way: its observations and rewards.
+        self.open: list[tuple[list[Any], list[float]]] = [([], []) for _ in range(n_envs)]
         self.estimates: list[float] = []
         self.realized: list[float] = []
 
@@ -149,28 +150,35 @@ class ValueTrace:
     def step(self, observations: Any, index: int, reward: float) -> None:
         """Records env ``index``'s step from ``observations`` (the batch before the step)."""
         single = (
-            {key: value[index : index + 1] for key, value in observations.items()}
+            {key: value[index].copy() for key, value in observations.items()}
             if isinstance(observations, dict)
-            else observations[index : index + 1]
+            else observations[index].copy()
         )
-        policy = self.model.policy
-        with th.no_grad():
-            obs, _ = policy.obs_to_tensor(single)
-            q = policy.critic.q1_forward(obs, policy.actor(obs))
-        estimates, rewards = self.open[index]
-        estimates.append(float(q) / self.scale)
+        states, rewards = self.open[index]
+        states.append(single)
         rewards.append(float(reward))
 
     def end_episode(self, index: int, truncated: bool) -> None:
-        estimates, rewards = self.open[index]
+        states, rewards = self.open[index]
+        self.open[index] = ([], [])
         following, realized = 0.0, np.empty(len(rewards))
         for t in range(len(rewards) - 1, -1, -1):
             following = rewards[t] + self.gamma * following
             realized[t] = following
         counted = max(len(rewards) - self.tail, 0) if truncated else len(rewards)
-        self.estimates += estimates[:counted]
+        if counted == 0:
+            return
+        batch = (
+            {key: np.stack([s[key] for s in states[:counted]]) for key in states[0]}
+            if isinstance(states[0], dict)
+            else np.stack(states[:counted])
+        )
+        policy = self.model.policy
+        with th.no_grad():  # one batch per episode; eval mode: running batch-norm statistics
+            obs, _ = policy.obs_to_tensor(batch)
+            q = policy.critic.q1_forward(obs, policy.actor(obs)).squeeze(-1)
+        self.estimates += (q.cpu().numpy() / self.scale).tolist()
         self.realized += realized[:counted].tolist()
-        self.open[index] = ([], [])
 
     def means(self) -> tuple[float, float]:
         """(mean estimate, mean realized return) over the counted steps; NaN without any."""

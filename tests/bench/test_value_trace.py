@@ -137,3 +137,23 @@ def test_report_value_section(tmp_path, monkeypatch) -> None:
         "| CartpoleSwingup-v0 | ddpg_paper | 39.5 | 35.0 | +20%, +10% | +50%, +20% | 2 x 1,000 |"
     ]
     assert (report.parent / "curves" / "value-ddpg_envs-CartpoleSwingup-v0.png").is_file()
+
+
+def test_a_goal_dict_observation_gets_values() -> None:
+    from stable_baselines3 import HerReplayBuffer
+
+    import ddpg_envs  # noqa: F401
+
+    env = Monitor(gym.make("ddpg_envs/GripperGoal-v0", max_episode_steps=8))
+    model = PaperDDPG(
+        "PaperMultiInputPolicy",
+        env,
+        gamma=0.5,  # 5 steps of tail: 3 of the 8 count
+        replay_buffer_class=HerReplayBuffer,
+        buffer_size=100,
+        policy_kwargs={"net_arch": [8]},
+        seed=0,
+    )
+    *_, values = evaluate(model, DummyVecEnv([lambda: env]), episodes=2, seed=0)
+    assert values is not None and len(values.estimates) == 6
+    assert all(math.isfinite(v) for v in values.means())
