@@ -74,6 +74,21 @@ RESULT_TITLES: dict[str, tuple[str, str]] = {
         "20-arm Reacher, 0.1 m goal",
         "`ArmReacher-v0` with a goal radius of 0.1 m instead of 0.2 m",
     ),
+    "table1": (
+        "Table 1 at the paper's scale",
+        "`ddpg_paper` and TD3 on the 9 low-dimensional rows, 5 seeds x 100k steps",
+    ),
+    "value_estimates": (
+        "Value estimates",
+        "the critic's Q against the realized return per evaluation, on swing-up and "
+        "FixedReacher seeds that collapse and seeds that do not",
+    ),
+    "target_bounds": (
+        "Target bounds",
+        "the same seeds with the TD target clipped to the reachable returns",
+    ),
+    "her": ("HER", "`GripperGoal-v0` with HER: `ddpg_paper`, TD3, SAC"),
+    "her_250": ("HER, 250-step episodes", "`GripperGoal-v0` with HER on 250-step episodes"),
     "smoke": ("Smoke sweep", "the harness's own check: 3,000 steps, which measure no learning"),
 }
 
