@@ -3,8 +3,9 @@
 # clips the same way, Andrychowicz et al. 2017), on the swing-up seed of value_estimates.yml
 # whose critic overestimated (seed 3: up to +144%, Q above 100 from 60k) and seed 2 (+23% in
 # Table 1's final checkpoint), and on FixedReacher-v0 (rewards in [0, 1] too) seeds 3 (Table
-# 1's collapse) and 2. Same seeds and spec values otherwise; the runs part from the unclipped
-# ones at the first updates (the untrained critic's slightly negative targets meet the 0).
+# 1's collapse) and 2. Same seeds and spec values otherwise. The swing-up runs part from the
+# unclipped ones at the first updates (the untrained critic's slightly negative targets meet
+# the 0); FixedReacher-v0 seed 3's is the unclipped run step for step up to 30k.
 #   python -m ddpg_sb3.bench run benchmarks/specs/target_bounds.yml --num-cpus 1
 #   python -m ddpg_sb3.bench report benchmarks/results/target_bounds
 name: target_bounds
