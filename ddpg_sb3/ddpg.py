@@ -99,6 +99,7 @@ from ddpg_sb3.stacked import (
     adam_groups,
     check_adam,
     network_plan,
+    td_target,
 )
 from ddpg_sb3.torch_layers import batch_norm_layers, frozen_batch_norm_stats
 
@@ -596,10 +597,14 @@ class PaperDDPG(DDPG):
 
             with th.no_grad():
                 next_q = self._next_q(data.next_observations)
-                target_q = self.reward_scale * data.rewards + (1 - data.dones) * discounts * next_q
-                if self.target_q_bounds is not None:
-                    low, high = self.target_q_bounds
-                    target_q = target_q.clamp(self.reward_scale * low, self.reward_scale * high)
+                target_q = td_target(
+                    data.rewards,
+                    data.dones,
+                    discounts,
+                    next_q,
+                    self.reward_scale,
+                    self.target_q_bounds,
+                )
 
             # Critic step: the only pass that updates the critic's running statistics.
             critic_loss = F.mse_loss(critic.q1_forward(data.observations, data.actions), target_q)

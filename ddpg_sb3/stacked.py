@@ -375,6 +375,22 @@ def clip_grad_norm(grads: Sequence[th.Tensor], max_norm: float, stacked: bool) -
         g.mul_(coefs.view(k, *([1] * (g.dim() - 1))))
 
 
+def td_target(
+    rewards: th.Tensor,
+    dones: th.Tensor,
+    discounts: th.Tensor | float,
+    next_q: th.Tensor,
+    reward_scale: float,
+    bounds: tuple[float, float] | None,
+) -> th.Tensor:
+    """The TD target ``reward_scale * r + (1 - done) * gamma * Q'``, clipped to ``bounds``
+    (returns in reward units, scaled like the rewards) where given; both update paths use it."""
+    target_q = reward_scale * rewards + (1 - dones) * discounts * next_q
+    if bounds is not None:
+        target_q = target_q.clamp(reward_scale * bounds[0], reward_scale * bounds[1])
+    return target_q
+
+
 @dataclasses.dataclass
 class UpdateSettings:
     """The options of ``PaperDDPG.train()`` that the update honours, with the same meaning."""
@@ -513,10 +529,9 @@ class StackedUpdate:
         next_observations = self.observations(next_observations)
         with th.no_grad():
             next_q = self.next_q(next_observations)
-            target_q = s.reward_scale * rewards + (1 - dones) * discounts * next_q
-            if s.target_q_bounds is not None:
-                low, high = s.target_q_bounds
-                target_q = target_q.clamp(s.reward_scale * low, s.reward_scale * high)
+            target_q = td_target(
+                rewards, dones, discounts, next_q, s.reward_scale, s.target_q_bounds
+            )
 
         # Critic step: the only pass that updates the critic's running statistics.
         q = forward(self.critic_plan, self.critic, observations, UPDATE, stacked, actions)
