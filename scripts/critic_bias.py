@@ -25,21 +25,12 @@ import torch as th
 from rl_zoo3.utils import ALGOS
 
 import ddpg_envs  # noqa: F401  (registers the ids)
+from ddpg_sb3.bench.run import discounted_returns
 from ddpg_sb3.bench.spec import RunConfig
 from ddpg_sb3.bench.store import RunStore
 from ddpg_sb3.zoo.algos import register
 
 TAIL = 300  # steps before an episode's end left out: gamma^300 = 0.05 at gamma = 0.99
-
-
-def discounted_returns(rewards: np.ndarray, gamma: float) -> np.ndarray:
-    """G_t = r_t + gamma G_{t+1}, with G after the last step 0."""
-    returns = np.zeros(len(rewards))
-    following = 0.0
-    for t in range(len(rewards) - 1, -1, -1):
-        following = rewards[t] + gamma * following
-        returns[t] = following
-    return returns
 
 
 def critic_bias(folder: Path, episodes: int, tail: int = TAIL) -> dict[str, float]:

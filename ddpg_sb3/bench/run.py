@@ -121,6 +121,15 @@ def restore_random_state(model: BaseAlgorithm, state: dict[str, Any]) -> None:
 VALUE_TAIL_SHARE = 0.05
 
 
+def discounted_returns(rewards: list[float] | np.ndarray, gamma: float) -> np.ndarray:
+    """G_t = r_t + gamma G_{t+1} for every step of an episode, with G after the last step 0."""
+    returns, following = np.empty(len(rewards)), 0.0
+    for t in range(len(rewards) - 1, -1, -1):
+        following = rewards[t] + gamma * following
+        returns[t] = following
+    return returns
+
+
 class ValueTrace:
     """The critic's estimate beside the return that followed, over evaluation episodes.
 
@@ -161,10 +170,7 @@ class ValueTrace:
     def end_episode(self, index: int, truncated: bool) -> None:
         states, rewards = self.open[index]
         self.open[index] = ([], [])
-        following, realized = 0.0, np.empty(len(rewards))
-        for t in range(len(rewards) - 1, -1, -1):
-            following = rewards[t] + self.gamma * following
-            realized[t] = following
+        realized = discounted_returns(rewards, self.gamma)
         counted = max(len(rewards) - self.tail, 0) if truncated else len(rewards)
         if counted == 0:
             return
