@@ -65,14 +65,22 @@ def weight_decay_groups(
 
 
 def _dense_block(
-    in_dim: int, out_dim: int, activation_fn: type[nn.Module], batch_norm: bool
+    in_dim: int,
+    out_dim: int,
+    activation_fn: type[nn.Module],
+    batch_norm: bool,
+    layer_norm: bool = False,
 ) -> list[nn.Module]:
-    # Batch norm subtracts the mean: a bias before it has no effect and a zero gradient.
+    # Batch norm subtracts each feature's mean over the batch: a bias before it has no effect
+    # and a zero gradient. Layer norm subtracts each sample's mean over the features, which
+    # cancels only the bias's own mean: the bias stays.
     linear = nn.Linear(in_dim, out_dim, bias=not batch_norm)
     fan_in_uniform_(linear)
     block: list[nn.Module] = [linear]
     if batch_norm:
         block.append(BatchNorm1d(out_dim))
+    if layer_norm:
+        block.append(nn.LayerNorm(out_dim))
     block.append(activation_fn())
     return block
 
@@ -88,6 +96,8 @@ class PaperActor(BasePolicy):
     :param features_dim: output size of the features extractor
     :param activation_fn: hidden activation (the paper: ReLU)
     :param batch_norm: batch norm after every hidden layer
+    :param layer_norm: layer norm (with scale and shift) after every hidden layer, before the
+        activation
     :param final_layer_init: bound of the uniform init of the output layer
     :param normalize_images: divide images by 255
     """
@@ -101,6 +111,7 @@ class PaperActor(BasePolicy):
         features_dim: int,
         activation_fn: type[nn.Module] = nn.ReLU,
         batch_norm: bool = True,
+        layer_norm: bool = False,
         final_layer_init: float = paper.FINAL_LAYER_INIT,
         normalize_images: bool = True,
     ) -> None:
@@ -111,6 +122,7 @@ class PaperActor(BasePolicy):
             normalize_images=normalize_images,
             squash_output=True,
         )
+        self.layer_norm = layer_norm
         self.net_arch = net_arch
         self.features_dim = features_dim
         self.activation_fn = activation_fn
@@ -120,7 +132,7 @@ class PaperActor(BasePolicy):
         layers: list[nn.Module] = []
         in_dim = features_dim
         for size in net_arch:
-            layers += _dense_block(in_dim, size, activation_fn, batch_norm)
+            layers += _dense_block(in_dim, size, activation_fn, batch_norm, layer_norm)
             in_dim = size
         out = nn.Linear(in_dim, get_action_dim(action_space))
         final_uniform_(out, final_layer_init)
@@ -135,6 +147,7 @@ class PaperActor(BasePolicy):
                 activation_fn=self.activation_fn,
                 features_extractor=self.features_extractor,
                 batch_norm=self.batch_norm,
+                layer_norm=self.layer_norm,
                 final_layer_init=self.final_layer_init,
             )
         )
@@ -171,6 +184,8 @@ class PaperCritic(BaseModel):
         action enters at the 2nd hidden layer; pixels: 0)
     :param activation_fn: hidden activation (the paper: ReLU)
     :param batch_norm: batch norm after every hidden layer before the action input
+    :param layer_norm: layer norm (with scale and shift) after every hidden layer, before and
+        after the action input, before the activation
     :param final_layer_init: bound of the uniform init of the output layer
     :param normalize_images: divide images by 255
     """
@@ -185,6 +200,7 @@ class PaperCritic(BaseModel):
         action_layer: int = paper.CRITIC_ACTION_LAYER,
         activation_fn: type[nn.Module] = nn.ReLU,
         batch_norm: bool = True,
+        layer_norm: bool = False,
         final_layer_init: float = paper.FINAL_LAYER_INIT,
         normalize_images: bool = True,
     ) -> None:
@@ -200,15 +216,18 @@ class PaperCritic(BaseModel):
             )
         self.action_layer = action_layer
         self.batch_norm = batch_norm
+        self.layer_norm = layer_norm
         state_layers: list[nn.Module] = []
         in_dim = features_dim
         for size in net_arch[:action_layer]:
-            state_layers += _dense_block(in_dim, size, activation_fn, batch_norm)
+            state_layers += _dense_block(in_dim, size, activation_fn, batch_norm, layer_norm)
             in_dim = size
         joint_layers: list[nn.Module] = []
         in_dim += get_action_dim(action_space)
         for size in net_arch[action_layer:]:
-            joint_layers += _dense_block(in_dim, size, activation_fn, batch_norm=False)
+            joint_layers += _dense_block(
+                in_dim, size, activation_fn, batch_norm=False, layer_norm=layer_norm
+            )
             in_dim = size
         out = nn.Linear(in_dim, 1)
         final_uniform_(out, final_layer_init)
@@ -252,6 +271,9 @@ class PaperPolicy(TD3Policy):
         before the action input, as the paper (default: the class's ``default_batch_norm``:
         ``PaperCnnPolicy`` on, ``PaperMlpPolicy`` off, a measured departure, see
         ``ddpg_sb3.paper.DEFAULT_BATCH_NORM``; ``recipe="paper-strict"`` turns it on)
+    :param layer_norm: layer norm with scale and shift after every hidden layer of both
+        networks, before the activation, as OpenAI baselines' DDPG (``layer_norm=True`` there by
+        default; not in the paper). Default off; not with ``batch_norm``
     :param critic_weight_decay: L2 weight decay of the critic (default 0, a measured departure
         from the paper's 1e-2: see ``ddpg_sb3.paper.DEFAULT_CRITIC_WEIGHT_DECAY``)
     :param critic_weight_decay_params: which critic parameters the L2 covers, which the paper
@@ -295,6 +317,7 @@ class PaperPolicy(TD3Policy):
         net_arch: list[int] | dict[str, list[int]] | None = None,
         activation_fn: type[nn.Module] = nn.ReLU,
         batch_norm: bool | None = None,
+        layer_norm: bool = False,
         critic_weight_decay: float = paper.DEFAULT_CRITIC_WEIGHT_DECAY,
         critic_weight_decay_params: str = paper.CRITIC_WEIGHT_DECAY_PARAMS,
         batch_norm_momentum: float = paper.BATCH_NORM_MOMENTUM,
@@ -352,6 +375,12 @@ class PaperPolicy(TD3Policy):
         self.actor_arch, self.critic_arch = get_actor_critic_arch(net_arch)
         self.activation_fn = activation_fn
         self.batch_norm = self.default_batch_norm if batch_norm is None else batch_norm
+        if layer_norm and self.batch_norm:
+            raise ValueError(
+                "layer_norm=True with batch norm on would normalize every hidden layer twice: "
+                "pass batch_norm=False with it"
+            )
+        self.layer_norm = layer_norm
         self.critic_weight_decay = critic_weight_decay
         self.critic_weight_decay_params = critic_weight_decay_params
         self.batch_norm_momentum = batch_norm_momentum
@@ -380,6 +409,7 @@ class PaperPolicy(TD3Policy):
             "features_dim": extractor.features_dim,
             "activation_fn": self.activation_fn,
             "batch_norm": self.batch_norm,
+            "layer_norm": self.layer_norm,
             "final_layer_init": self.final_layer_init,
             "normalize_images": self.normalize_images,
         }
@@ -464,6 +494,7 @@ class PaperPolicy(TD3Policy):
                 net_arch=self.net_arch,
                 activation_fn=self.activation_fn,
                 batch_norm=self.batch_norm,
+                layer_norm=self.layer_norm,
                 critic_weight_decay=self.critic_weight_decay,
                 critic_weight_decay_params=self.critic_weight_decay_params,
                 batch_norm_momentum=self.batch_norm_momentum,

@@ -40,7 +40,13 @@ from torch.optim.adam import adam as adam_step
 from ddpg_sb3.policies import PaperActor, PaperCritic
 from ddpg_sb3.torch_layers import PaperMlpExtractor, batch_norm_layers
 
-LINEAR, BATCH_NORM, ACTIVATION, ACTION_INPUT = "linear", "batch_norm", "activation", "action"
+LINEAR, BATCH_NORM, LAYER_NORM, ACTIVATION, ACTION_INPUT = (
+    "linear",
+    "batch_norm",
+    "layer_norm",
+    "activation",
+    "action",
+)
 
 # How batch norm normalizes in one forward pass.
 UPDATE = "update"  # batch statistics, running statistics updated (train mode)
@@ -76,7 +82,8 @@ class NetworkPlan:
     and its batch-norm layers (``batch_norm_layers(network)``), in forward order.
 
     Steps: ``(LINEAR, weight index, bias index or None)``, ``(BATCH_NORM, weight index or None,
-    bias index or None, layer index, momentum, eps)``, ``(ACTIVATION, function)`` and, in a
+    bias index or None, layer index, momentum, eps)``, ``(LAYER_NORM, weight index, bias index,
+    eps)``, ``(ACTIVATION, function)`` and, in a
     critic, ``(ACTION_INPUT,)`` where the action is concatenated to the features.
     """
 
@@ -131,6 +138,8 @@ def network_plan(network: nn.Module) -> NetworkPlan:
                     float(module.eps),
                 )
             )
+        elif type(module) is nn.LayerNorm and module.elementwise_affine and module.bias is not None:
+            steps.append((LAYER_NORM, index(module.weight), index(module.bias), float(module.eps)))
         elif type(module) in _ELEMENTWISE:
             steps.append((ACTIVATION, _FUNCTIONS.get(type(module), module)))
         else:
@@ -217,6 +226,18 @@ def _batch_norm(
     return y.view(shape) if stacked else y
 
 
+def _layer_norm(
+    x: th.Tensor, weight: th.Tensor, bias: th.Tensor, eps: float, stacked: bool
+) -> th.Tensor:
+    if not stacked:
+        return F.layer_norm(x, weight.shape, weight, bias, eps)
+    # (K, C, B): each sample's C features normalized, then agent k's scale and shift.
+    variance, mean = th.var_mean(x, dim=1, correction=0, keepdim=True)
+    return th.addcmul(
+        bias.unsqueeze(-1), (x - mean) * th.rsqrt(variance + eps), weight.unsqueeze(-1)
+    )
+
+
 def forward(
     plan: NetworkPlan,
     tensors: NetworkTensors,
@@ -249,6 +270,9 @@ def forward(
                 eps,
                 stacked,
             )
+        elif kind == LAYER_NORM:
+            _, w, b, eps = step
+            x = _layer_norm(x, params[w], params[b], eps, stacked)
         elif kind == ACTIVATION:
             x = step[1](x)
         else:

@@ -23,6 +23,7 @@ OPTIONS = [
     dict(recipe="paper-strict"),
     dict(reward_scale=0.1, tau=0.01, gamma=0.9),
     dict(policy_kwargs=dict(batch_norm=False)),
+    dict(policy_kwargs=dict(batch_norm=False, layer_norm=True)),
     dict(policy_kwargs=dict(critic_weight_decay=1e-2, critic_weight_decay_params="all")),
     dict(policy_kwargs=dict(batch_norm_momentum=0.01, net_arch=[32, 16])),
     dict(train_freq=2, gradient_steps=3, actor_learning_rate="lin_1e-4"),

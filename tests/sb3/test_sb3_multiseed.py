@@ -64,6 +64,7 @@ def _stacked(batches, name: str) -> th.Tensor:
         dict(target_network=False),
         dict(recipe="paper-strict", reward_scale=0.1),
         dict(policy_kwargs=dict(batch_norm=False)),
+        dict(policy_kwargs=dict(batch_norm=False, layer_norm=True)),
         dict(critic_max_grad_norm=1.0),
         dict(actor_pre_tanh_l2=0.01),
         dict(actor_action_l2=1.0),

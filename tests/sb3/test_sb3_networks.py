@@ -55,6 +55,28 @@ def test_batch_norm_switch_removes_every_batch_norm():
     assert _names(model.actor.mu) == ["Linear", "ReLU", "Linear", "ReLU", "Linear", "Tanh"]
 
 
+def test_layer_norm_follows_every_hidden_layer_of_both_networks(tmp_path):
+    model = make_pendulum(policy_kwargs=dict(batch_norm=False, layer_norm=True))
+    # As OpenAI baselines' DDPG: dense -> layer norm (scale and shift) -> ReLU, the critic's
+    # layers after the action input too; the biases stay (layer norm does not cancel them).
+    assert _names(model.actor.mu) == [
+        "Linear", "LayerNorm", "ReLU", "Linear", "LayerNorm", "ReLU", "Linear", "Tanh",
+    ]  # fmt: skip
+    assert _names(model.critic.state_net) == ["Linear", "LayerNorm", "ReLU"]
+    assert _names(model.critic.q_net) == ["Linear", "LayerNorm", "ReLU", "Linear"]
+    for network in (model.actor, model.critic, model.actor_target, model.critic_target):
+        norms = [m for m in network.modules() if isinstance(m, nn.LayerNorm)]
+        assert [m.normalized_shape for m in norms] == [(400,), (300,)]
+        assert all(m.elementwise_affine and m.bias is not None for m in norms)
+        assert all(layer.bias is not None for layer in _linears(network))
+    # The critic's L2 covers weight matrices only, never the layer norms' scale and shift.
+    decayed = model.critic.optimizer.param_groups[0]["params"]
+    assert {p.dim() for p in decayed} == {2}
+    model.save(tmp_path / "model")
+    loaded = PaperDDPG.load(tmp_path / "model")
+    assert loaded.policy.layer_norm and _names(loaded.critic.q_net)[1] == "LayerNorm"
+
+
 def _assert_fan_in_uniform(layer: nn.Linear | nn.Conv2d) -> None:
     bound = 1 / math.sqrt(layer.weight[0].numel())
     for tensor in (layer.weight, layer.bias) if layer.bias is not None else (layer.weight,):
@@ -157,6 +179,7 @@ def test_bad_arguments_fail_clearly():
         (dict(reward_scale=0.0), "reward_scale"),
         (dict(policy_kwargs=dict(critic_weight_decay_params="biases")), "critic_weight_decay_pa"),
         (dict(policy_kwargs=dict(batch_norm_momentum=0.0)), "batch_norm_momentum"),
+        (dict(policy_kwargs=dict(batch_norm=True, layer_norm=True)), "layer_norm"),
     ]:
         with pytest.raises(ValueError, match=name):
             make_pendulum(**kwargs)
