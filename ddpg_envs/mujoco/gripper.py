@@ -107,7 +107,12 @@ class Gripper(Task):
         return qpos[self._obj_q] + self._obj_origin_x, qpos[self._obj_q + 1] + self._obj_origin_z
 
     def grasp_position(self, physics: Physics) -> tuple[float, float]:
+        """(x, z) of the grasp site, between the fingertips."""
         return float(self._grasp[0]), float(self._grasp[2])
+
+    def target_position(self, physics: Physics) -> tuple[float, float]:
+        """(x, z) of the target."""
+        return float(self._target[0]), float(self._target[2])
 
     def observation(self, physics: Physics) -> np.ndarray:
         qpos, qvel = physics.data.qpos, physics.data.qvel
