@@ -91,6 +91,7 @@ nav:
   - PaperDDPG: paper-ddpg.md
   - Zoo training: zoo.md
   - Benchmark harness: benchmark.md
+  - Scaling: scaling.md
   - Reference planner: planner.md
   - Reproducibility: reproducibility.md
   - Architecture: architecture.md
