@@ -92,6 +92,10 @@ RESULT_TITLES: dict[str, tuple[str, str]] = {
         "`ddpg_paper` with layer norm in actor and critic on the Table 1 rows whose seeds "
         "collapsed, 4 seeds x 100k",
     ),
+    "layer_norm_tasks": (
+        "Layer norm: other tasks",
+        "`ddpg_paper` with layer norm on the controls and the gripper tasks, 4 seeds x 50k",
+    ),
     "her": ("HER", "`GripperGoal-v0` with HER: `ddpg_paper`, TD3, SAC"),
     "her_250": ("HER, 250-step episodes", "`GripperGoal-v0` with HER on 250-step episodes"),
     "smoke": ("Smoke sweep", "the harness's own check: 3,000 steps, which measure no learning"),
