@@ -99,7 +99,9 @@ from ddpg_sb3.stacked import (
     adam_groups,
     check_adam,
     network_plan,
+    soft_update,
     td_target,
+    with_actor_penalties,
 )
 from ddpg_sb3.torch_layers import batch_norm_layers, frozen_batch_norm_stats
 
@@ -529,23 +531,23 @@ class PaperDDPG(DDPG):
         else:
             with critic.frozen_batch_norm_stats():
                 loss = -critic.q1_forward(observations, actions).mean()
-        if self.actor_pre_tanh_l2:
-            loss = loss + self.actor_pre_tanh_l2 * pre_tanh.square().mean()
-        if self.actor_action_l2:
-            loss = loss + self.actor_action_l2 * actions.square().mean()
-        return loss
+        return with_actor_penalties(
+            loss, pre_tanh, actions, self.actor_pre_tanh_l2, self.actor_action_l2
+        )
 
     def _update_targets(self) -> None:
         """Soft update theta' <- tau theta + (1 - tau) theta', and the targets' running
         statistics as ``target_batch_norm`` says."""
-        th._foreach_lerp_(self._target_params, self._online_params, self.tau)
-        if not self._online_stats:
-            return
-        if self.target_batch_norm == "polyak":
-            th._foreach_lerp_(self._target_stats, self._online_stats, self.tau)
-        elif self.target_batch_norm == "copy":
-            th._foreach_copy_(self._target_stats, self._online_stats)
-        th._foreach_copy_(self._target_counters, self._online_counters)
+        soft_update(
+            self._target_params,
+            self._online_params,
+            self._target_stats,
+            self._online_stats,
+            self._target_counters,
+            self._online_counters,
+            self.tau,
+            self.target_batch_norm,
+        )
 
     def _train_stacked(self, gradient_steps: int, batch_size: int) -> None:
         """``train()`` on ``fast_update``'s functional update (``ddpg_sb3.stacked``): the steps

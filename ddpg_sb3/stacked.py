@@ -415,6 +415,47 @@ def td_target(
     return target_q
 
 
+def with_actor_penalties(
+    loss: th.Tensor,
+    pre_tanh: th.Tensor,
+    actions: th.Tensor,
+    pre_tanh_l2: float,
+    action_l2: float,
+    stacked: bool = False,
+) -> th.Tensor:
+    """The actor loss plus ``pre_tanh_l2 * mean(u ** 2)`` and ``action_l2 * mean(mu ** 2)``,
+    each an agent's mean over its minibatch and action dimensions (one per agent stacked);
+    both update paths use it."""
+    for weight, values in ((pre_tanh_l2, pre_tanh), (action_l2, actions)):
+        if weight:
+            squares = values.square()
+            loss = loss + weight * (squares.mean((1, 2)) if stacked else squares.mean())
+    return loss
+
+
+def soft_update(
+    target_params: Sequence[th.Tensor],
+    online_params: Sequence[th.Tensor],
+    target_stats: Sequence[th.Tensor],
+    online_stats: Sequence[th.Tensor],
+    target_counters: Sequence[th.Tensor],
+    online_counters: Sequence[th.Tensor],
+    tau: float,
+    target_batch_norm: str,
+) -> None:
+    """theta' <- tau theta + (1 - tau) theta', and the targets' batch-norm statistics as
+    ``target_batch_norm`` says (soft-updated, copied, or their own); both update paths use
+    it."""
+    th._foreach_lerp_(target_params, online_params, tau)
+    if not online_stats:
+        return
+    if target_batch_norm == "polyak":
+        th._foreach_lerp_(target_stats, online_stats, tau)
+    elif target_batch_norm == "copy":
+        th._foreach_copy_(target_stats, online_stats)
+    th._foreach_copy_(target_counters, online_counters)
+
+
 @dataclasses.dataclass
 class UpdateSettings:
     """The options of ``PaperDDPG.train()`` that the update honours, with the same meaning."""
@@ -578,12 +619,9 @@ class StackedUpdate:
         actor_losses = -self._means(
             forward(self.critic_plan, self.critic, observations, critic_mode, stacked, mu)
         )
-        # Each penalty is each agent's mean over its minibatch and action dimensions.
-        for weight, values in ((s.actor_pre_tanh_l2, pre_tanh), (s.actor_action_l2, mu)):
-            if weight:
-                squares = values.square()
-                penalty = squares.mean((1, 2)) if stacked else squares.mean()
-                actor_losses = actor_losses + weight * penalty
+        actor_losses = with_actor_penalties(
+            actor_losses, pre_tanh, mu, s.actor_pre_tanh_l2, s.actor_action_l2, stacked
+        )
         grads = th.autograd.grad(self._total(actor_losses), self.actor.params)
         with th.no_grad():
             for group in actor_optim:
@@ -596,13 +634,14 @@ class StackedUpdate:
 
     def update_targets(self) -> None:
         """theta' <- tau theta + (1 - tau) theta', and the targets' statistics as
-        ``target_batch_norm`` says (``PaperDDPG._update_targets``)."""
-        s = self.settings
-        th._foreach_lerp_(self.target_params, self.online_params, s.tau)
-        if not self.online_stats:
-            return
-        if s.target_batch_norm == "polyak":
-            th._foreach_lerp_(self.target_stats, self.online_stats, s.tau)
-        elif s.target_batch_norm == "copy":
-            th._foreach_copy_(self.target_stats, self.online_stats)
-        th._foreach_copy_(self.target_counters, self.online_counters)
+        ``target_batch_norm`` says: :func:`soft_update`, as the module path calls it."""
+        soft_update(
+            self.target_params,
+            self.online_params,
+            self.target_stats,
+            self.online_stats,
+            self.target_counters,
+            self.online_counters,
+            self.settings.tau,
+            self.settings.target_batch_norm,
+        )
