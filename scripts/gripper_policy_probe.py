@@ -2,7 +2,8 @@
 ``GripperGoal-v0``): a harness run folder's latest checkpoint, or the passive arm (``--zero``:
 every action 0, the arm falling under gravity).
 
-Runs ``--episodes`` deterministic episodes from the run's evaluation seeds and prints, per
+Runs ``--episodes`` deterministic episodes seeded ``eval_seed + i`` (the harness seeds its
+evaluation env once, so only the first is one of its evaluation episodes) and prints, per
 episode: the return, the target, the box's start distance from it, the closest the box came,
 how far the box moved and how high it was lifted, the mean ``reach`` and ``place`` reward terms
 (``reach`` is 1 while the grasp site is at the box) and the mean absolute action::
